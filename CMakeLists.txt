@@ -1,0 +1,62 @@
+# straw: verification suite for DEM models of flexible crop straw.
+# Layout: cases/ (case-file layer: schema, Eq. 6-7 evaluation)  ->  dem/ and fem_reference/
+#         -> compare/ (comparison, calibration, diagnosis, the `straw` program)  ;  tests/
+cmake_minimum_required(VERSION 3.20)
+
+# Release by default: the Debian deal.II Debug library is ~20x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STRAW_WITH_FEM "Build the deal.II finite-element reference (fem_reference/)" ON)
+option(STRAW_SANITIZE "Build with AddressSanitizer + UBSan (only targets without deal.II)" OFF)
+if(STRAW_SANITIZE)
+  set(STRAW_WITH_FEM OFF CACHE BOOL "" FORCE)
+endif()
+
+if(STRAW_WITH_FEM)
+  find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+  DEAL_II_INITIALIZE_CACHED_VARIABLES()
+endif()
+
+project(straw VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# DEAL_II_INITIALIZE_CACHED_VARIABLES() empties the per-configuration flags (deal.II targets get
+# theirs from DEAL_II_SETUP_TARGET); our own targets need optimisation all the same.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CMAKE_CXX_FLAGS_RELEASE MATCHES "-O")
+  set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+endif()
+
+if(STRAW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(Threads REQUIRED)
+
+# Compiler flags for our own (non-deal.II) code.  No -ffast-math: runs must be bitwise reproducible.
+set(STRAW_WARNINGS -Wall -Wextra -Wpedantic)
+
+# Headers are included by their path from the top: #include "dem/cli.h", "fem_reference/cli.h".
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(cases)
+add_subdirectory(fem_reference)
+add_subdirectory(dem)
+add_subdirectory(compare)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

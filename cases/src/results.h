@@ -1,0 +1,26 @@
+// Writing result files: JSON and CSV, each written to a temporary file and renamed into place,
+// so that an interrupted run never leaves a partial result behind.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace straw {
+
+/// Write `text` to `path` atomically (temporary file in the same folder, then rename).
+void write_file_atomic(const std::string& path, const std::string& text);
+void write_json(const std::string& path, const nlohmann::json& j);
+
+/// A CSV table whose column names carry their units (`force_N`, `displacement_mm`).
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::string to_string(int precision = 10) const;
+};
+void write_csv(const std::string& path, const CsvTable& table);
+
+/// Create a folder and its parents; throws with the path on failure.
+void make_directories(const std::string& path);
+
+}  // namespace straw

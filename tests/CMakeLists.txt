@@ -1,0 +1,28 @@
+# Tests: GoogleTest executables registered with ctest.  Labels:
+#   quick      seconds; the subset `ctest -L quick` (also run under the sanitizers)
+#   slow       full DEM/FE runs
+#   agreement  DEM-vs-FE-vs-beam gates with tolerances read from case files
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# straw_add_test(NAME SOURCES a.cpp b.cpp LIBS lib... LABELS quick|slow|agreement)
+function(straw_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    STRAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STRAW_BINARY="$<TARGET_FILE:straw>")
+  if(TARGET straw)
+    add_dependencies(${name} straw)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS "${T_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(dir cases dem fem comparison calibration diagnosis reliability)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
