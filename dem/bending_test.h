@@ -1,0 +1,70 @@
+// Public interface of the DEM three-point bending test: what other layers (calibration,
+// comparison) may use.  Everything else under dem/ is internal to the engine.
+//
+// CONTRACT: other layers are written against the names below.  The engine may add fields and
+// functions; it must not rename or remove these.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bending_test.h"  // cases/src: Specimen, Rig, Evaluation
+#include "case_file.h"
+
+namespace straw::dem {
+
+/// The three calibrated parameters and the two strengths of the parallel bond (Eq. 1-5).
+struct BondParameters {
+  double disk_radius_m = 2.11e-3;                      // R_b
+  double normal_stiffness_per_area_N_per_m3 = 9.48e9;  // k_nb
+  double shear_stiffness_per_area_N_per_m3 = 4.67e9;   // k_tb
+  double critical_normal_stress_Pa = 0.05e9;           // sigma_critical
+  double critical_shear_stress_Pa = 0.025e9;           // tau_critical
+};
+
+struct StrawModel;   // unit geometry, spheres, bond topology, materials (engine-defined)
+struct SolverSettings;  // time step, loading speed, damping, output (engine-defined)
+
+/// Everything one DEM bending run needs, read from a case file.
+struct DemBendingCase {
+  std::string source;  // case file it came from
+  Specimen specimen;
+  Rig rig;
+  Evaluation evaluation;
+  BondParameters bond;
+  std::shared_ptr<StrawModel> model;        // engine-defined details
+  std::shared_ptr<SolverSettings> solver;   // engine-defined details
+};
+
+/// Read [specimen], [rig], [evaluation] and [dem] of a case file (errors: file, line, key).
+DemBendingCase read_dem_bending_case(const Table& root);
+DemBendingCase load_dem_bending_case(const std::string& path);
+
+struct RunOptions {
+  std::string output_dir;  // "" = write nothing (sweeps), else CSV, JSON and VTK go here
+  bool progress = false;   // progress line on stderr
+};
+
+/// What a run produced.  Curves are sampled at the recording interval.
+struct DemBendingResult {
+  std::vector<double> time_s;
+  std::vector<double> indenter_displacement_m;
+  std::vector<double> centreline_deflection_m;
+  std::vector<double> force_N;
+  double slope_N_per_m = 0;         // force vs evaluation deflection up to Evaluation::deflection_m
+  double E_eq6_Pa = 0;              // Eq. 6 with the measured D, t (Eq. 7) and the rig span
+  double r_squared = 0;             // linearity of that fit
+  std::vector<int> bonds_per_interface;
+  int broken_bonds = 0;
+  double dt_s = 0;
+  long steps = 0;
+  double wall_s = 0;
+  double kinetic_energy_ratio = 0;  // max over the evaluated range of KE / bond strain energy
+  nlohmann::json to_json() const;   // summary.json (keys name units)
+};
+
+DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions& options = {});
+
+}  // namespace straw::dem
