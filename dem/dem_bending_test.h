@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "bending_test.h"  // cases/src: Specimen, Rig, Evaluation
+#include "bending_test.h"  // cases/src (not this file: it is dem_bending_test.h): Specimen, Rig, Evaluation
 #include "case_file.h"
 
 namespace straw::dem {
