@@ -89,3 +89,17 @@ TEST(Readers, WallThickerThanRadius) {
       "c.toml");
   EXPECT_THROW(read_specimen(f->root()), InputError);
 }
+
+#include "plot.h"
+TEST(Plot, GnuplotRendersAnSvgWithTheSeriesLabel) {
+  Plot p;
+  p.title = "force-deflection";
+  p.x_label = "deflection (mm)";
+  p.y_label = "force (N)";
+  p.series.push_back({"dem_curve", {0, 0.1, 0.2}, {0, 0.3, 0.6}});
+  const std::string svg = render_svg(p);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("dem_curve"), std::string::npos);
+  p.series[0].x.pop_back();
+  EXPECT_THROW(render_svg(p), std::invalid_argument);
+}
