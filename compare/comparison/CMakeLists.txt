@@ -1,0 +1,8 @@
+# DEM vs FE vs beam theory, bond-to-beam mapping, reports, CI gates.
+add_library(straw_comparison cli.cpp)
+target_link_libraries(straw_comparison PUBLIC straw_case straw_beam straw_dem CLI11::CLI11 Eigen3::Eigen)
+if(STRAW_WITH_FEM)
+  target_link_libraries(straw_comparison PUBLIC straw_fem)
+  target_compile_definitions(straw_comparison PUBLIC STRAW_HAVE_FEM=1)
+endif()
+target_compile_options(straw_comparison PRIVATE ${STRAW_WARNINGS})
