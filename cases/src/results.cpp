@@ -1,5 +1,7 @@
 #include "results.h"
 
+#include "case_file.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +50,59 @@ std::string CsvTable::to_string(int precision) const {
 
 void write_csv(const std::string& path, const CsvTable& table) {
   write_file_atomic(path, table.to_string());
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
+  CsvTable t;
+  std::string line;
+  int line_no = 0;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (!l.empty() && l.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    auto cells = split(line);
+    if (t.columns.empty()) {
+      t.columns = cells;
+      continue;
+    }
+    if (cells.size() != t.columns.size())
+      throw InputError(path, line_no, "", "expected " + std::to_string(t.columns.size()) +
+                                              " columns, found " + std::to_string(cells.size()));
+    std::vector<double> row;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(cells[c], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cells[c].size())
+        throw InputError(path, line_no, t.columns[c], "not a number: '" + cells[c] + "'");
+      row.push_back(v);
+    }
+    t.rows.push_back(std::move(row));
+  }
+  if (t.columns.empty()) throw InputError(path, 0, "", "empty file: no header row");
+  return t;
+}
+
+std::size_t column_index(const CsvTable& t, const std::string& name, const std::string& file) {
+  for (std::size_t c = 0; c < t.columns.size(); ++c)
+    if (t.columns[c] == name) return c;
+  std::string have;
+  for (const auto& c : t.columns) have += (have.empty() ? "" : ", ") + c;
+  throw InputError(file, 1, name, "missing column (the file has: " + have + ")");
 }
 
 }  // namespace straw

@@ -19,6 +19,10 @@ struct CsvTable {
   std::string to_string(int precision = 10) const;
 };
 void write_csv(const std::string& path, const CsvTable& table);
+/// Read a CSV written by write_csv (a header row, then numbers); errors name file, line, column.
+CsvTable read_csv(const std::string& path);
+/// Index of a named column; throws naming the file and the columns it has.
+std::size_t column_index(const CsvTable& table, const std::string& name, const std::string& file);
 
 /// Create a folder and its parents; throws with the path on failure.
 void make_directories(const std::string& path);

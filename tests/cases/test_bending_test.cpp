@@ -103,3 +103,29 @@ TEST(Plot, GnuplotRendersAnSvgWithTheSeriesLabel) {
   p.series[0].x.pop_back();
   EXPECT_THROW(render_svg(p), std::invalid_argument);
 }
+
+#include <cstdio>
+#include <fstream>
+#include "results.h"
+TEST(Results, CsvRoundTripAndErrorsNameLineAndColumn) {
+  const std::string path = ::testing::TempDir() + "/t.csv";
+  CsvTable t{{"deflection_mm", "force_N"}, {{0, 0}, {0.1, 0.25}}};
+  write_csv(path, t);
+  const CsvTable back = read_csv(path);
+  ASSERT_EQ(back.rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(back.rows[1][1], 0.25);
+  EXPECT_EQ(column_index(back, "force_N", path), 1u);
+  EXPECT_THROW(column_index(back, "load_N", path), InputError);
+  {
+    std::ofstream o(path);
+    o << "a_mm,b_N\n1,2\n3,x4\n";
+  }
+  try {
+    read_csv(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "b_N");
+  }
+  std::remove(path.c_str());
+}
