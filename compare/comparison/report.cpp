@@ -1,0 +1,225 @@
+#include "report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "case_file.h"
+#include "plot.h"
+#include "results.h"
+
+namespace straw::comparison {
+
+namespace fs = std::filesystem;
+
+nlohmann::json Study::to_json() const {
+  return {{"name", name},       {"title", title},       {"description", description},
+          {"columns", columns}, {"rows", rows},         {"x_column", x_column},
+          {"y_columns", y_columns}, {"log_x", log_x},   {"log_y", log_y},
+          {"x_label", x_label}, {"y_label", y_label}};
+}
+
+Study Study::from_json(const nlohmann::json& j) {
+  Study s;
+  s.name = j.at("name");
+  s.title = j.at("title");
+  s.description = j.value("description", "");
+  s.columns = j.at("columns").get<std::vector<std::string>>();
+  for (const auto& r : j.at("rows")) {
+    std::vector<double> row;
+    for (const auto& v : r) row.push_back(v.is_null() ? NAN : v.get<double>());
+    s.rows.push_back(row);
+  }
+  s.x_column = j.value("x_column", 0);
+  s.y_columns = j.value("y_columns", std::vector<int>{});
+  s.log_x = j.value("log_x", false);
+  s.log_y = j.value("log_y", false);
+  s.x_label = j.value("x_label", "");
+  s.y_label = j.value("y_label", "");
+  return s;
+}
+
+void write_study(const std::string& dir, const Study& s) {
+  make_directories(dir + "/studies");
+  write_json(dir + "/studies/" + s.name + ".json", s.to_json());
+}
+
+namespace {
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open result file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, 0, "", std::string("malformed JSON: ") + e.what());
+  }
+}
+
+std::string fmt(double v, int digits = 5) {
+  if (!std::isfinite(v)) return "&ndash;";
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+std::string fmt(const nlohmann::json& v, int digits = 5) {
+  return v.is_number() ? fmt(v.get<double>(), digits) : std::string("&ndash;");
+}
+
+std::string table_html(const std::vector<std::string>& head,
+                       const std::vector<std::vector<std::string>>& rows) {
+  std::ostringstream s;
+  s << "<table><tr>";
+  for (const auto& h : head) s << "<th>" << html_escape(h) << "</th>";
+  s << "</tr>\n";
+  for (const auto& r : rows) {
+    s << "<tr>";
+    for (const auto& c : r) s << "<td>" << c << "</td>";
+    s << "</tr>\n";
+  }
+  s << "</table>\n";
+  return s.str();
+}
+
+std::string study_html(const Study& st) {
+  std::ostringstream s;
+  s << "<h3>" << html_escape(st.title) << "</h3>\n<p>" << html_escape(st.description) << "</p>\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& r : st.rows) {
+    std::vector<std::string> cells;
+    for (double v : r) cells.push_back(fmt(v, 6));
+    rows.push_back(cells);
+  }
+  s << table_html(st.columns, rows);
+  if (!st.y_columns.empty()) {
+    Plot p;
+    p.title = st.title;
+    p.x_label = st.x_label.empty() ? st.columns.at(st.x_column) : st.x_label;
+    p.y_label = st.y_label;
+    p.log_x = st.log_x;
+    p.log_y = st.log_y;
+    for (int yc : st.y_columns) {
+      PlotSeries ser{st.columns.at(yc), {}, {}, "linespoints", {}};
+      for (const auto& r : st.rows) {
+        ser.x.push_back(r.at(st.x_column));
+        ser.y.push_back(r.at(yc));
+      }
+      p.series.push_back(ser);
+    }
+    s << "<div class=plot>" << render_svg(p) << "</div>\n";
+  }
+  return s.str();
+}
+
+}  // namespace
+
+void write_comparison_report(const std::string& dir) {
+  const std::string cpath = dir + "/comparison.json";
+  const nlohmann::json c = read_json_file(cpath);
+  std::ostringstream h;
+  const bool pass = c.at("pass").get<bool>();
+  h << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>straw comparison: "
+    << html_escape(c.value("case", "")) << "</title><style>"
+    << "body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.4}"
+    << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;"
+    << "text-align:right}th{background:#eee}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
+    << ".plot svg{max-width:100%;height:auto}</style></head><body>\n";
+  h << "<h1>DEM vs FE vs beam theory: " << html_escape(c.value("case", "")) << "</h1>\n";
+  h << "<p>Case file <code>" << html_escape(c.value("case_file", "")) << "</code>. Overall: "
+    << (pass ? "<span class=pass>all gates pass</span>" : "<span class=fail>GATE FAILED</span>")
+    << "</p>\n";
+  for (const auto& f : c.value("failures", nlohmann::json::array()))
+    h << "<p class=fail>" << html_escape(f.get<std::string>()) << "</p>\n";
+
+  // Quantities.
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& q : c.at("quantities")) {
+    const bool gated = q.at("gated").get<bool>();
+    rows.push_back({"<b>" + html_escape(q.at("name")) + "</b>", fmt(q.at("dem")), fmt(q.at("fem")),
+                    fmt(q.at("beam")), html_escape(q.at("reference").get<std::string>()),
+                    q.at("rel_diff").is_number() ? fmt(100 * q.at("rel_diff").get<double>(), 3) + " %"
+                                                 : "&ndash;",
+                    gated ? fmt(100 * q.at("tolerance").get<double>(), 3) + " %" : "not gated",
+                    gated ? (q.at("pass").get<bool>() ? "<span class=pass>pass</span>"
+                                                      : "<span class=fail>FAIL</span>")
+                          : "",
+                    "<span style='text-align:left'>" + html_escape(q.value("explanation", "")) +
+                        "</span>"});
+  }
+  h << "<h2>Quantities</h2>\n"
+    << table_html({"quantity", "DEM", "FE", "beam", "reference", "gap", "tolerance", "gate", "why"},
+                  rows);
+
+  // Compliance budget.
+  if (c.contains("budgets")) {
+    std::vector<std::vector<std::string>> b;
+    for (const auto& m : c.at("budgets")) {
+      auto pct = [&](const char* k) { return fmt(100 * m.at(k).get<double>(), 3) + " %"; };
+      b.push_back({html_escape(m.at("model")), fmt(m.at("bending_mm_per_N")), pct("share_bending"),
+                   fmt(m.at("shear_mm_per_N")), pct("share_shear"),
+                   fmt(m.at("discreteness_mm_per_N")), fmt(m.at("local_contact_mm_per_N")),
+                   pct("share_local_contact"), fmt(m.at("rig_mm_per_N")),
+                   fmt(m.at("centreline_mm_per_N")), fmt(m.at("indenter_mm_per_N"))});
+    }
+    h << "<h2>Compliance budget (mm/N; share of the indenter-measured total)</h2>\n"
+      << table_html({"model", "bending", "%", "shear", "%", "discreteness", "local contact", "%",
+                     "rig", "centreline total", "indenter total"},
+                    b);
+  }
+
+  // Force-deflection overlay from the DEM curve and the FE / beam slopes.
+  const std::string curve = dir + "/dem/force_displacement.csv";
+  if (fs::exists(curve)) {
+    const CsvTable t = read_csv(curve);
+    const auto ci = column_index(t, "indenter_displacement_mm", curve);
+    const auto cc = column_index(t, "centreline_deflection_mm", curve);
+    const auto cf = column_index(t, "force_N", curve);
+    Plot p;
+    p.title = "force-deflection";
+    p.x_label = "deflection (mm)";
+    p.y_label = "force (N)";
+    PlotSeries dem_c{"DEM centreline", {}, {}, "lines", {}}, dem_i{"DEM indenter", {}, {}, "lines", {}};
+    double xmax = 0;
+    for (const auto& r : t.rows) {
+      dem_c.x.push_back(r[cc]);
+      dem_c.y.push_back(r[cf]);
+      dem_i.x.push_back(r[ci]);
+      dem_i.y.push_back(r[cf]);
+      xmax = std::max(xmax, std::max(r[cc], r[ci]));
+    }
+    p.series = {dem_c, dem_i};
+    for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
+             {"fem_slope_load_N_per_mm", "FE load point"},
+             {"fem_slope_beam_N_per_mm", "FE section average"},
+             {"beam_slope_timoshenko_N_per_mm", "Timoshenko"},
+             {"beam_slope_euler_bernoulli_N_per_mm", "Euler-Bernoulli"}}) {
+      if (c.contains(key) && c.at(key).is_number())
+        p.series.push_back({label, {0, xmax}, {0, xmax * c.at(key).get<double>()}, "lines", {}});
+    }
+    h << "<h2>Force-deflection</h2>\n<div class=plot>" << render_svg(p) << "</div>\n";
+  }
+
+  // Studies.
+  const std::string sdir = dir + "/studies";
+  if (fs::exists(sdir)) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(sdir))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    if (!files.empty()) h << "<h2>Studies</h2>\n";
+    for (const auto& f : files) h << study_html(Study::from_json(read_json_file(f.string())));
+  }
+
+  if (c.contains("notes")) {
+    h << "<h2>Why the models differ</h2>\n<ul>\n";
+    for (const auto& n : c.at("notes")) h << "<li>" << html_escape(n.get<std::string>()) << "</li>\n";
+    h << "</ul>\n";
+  }
+  h << "</body></html>\n";
+  write_file_atomic(dir + "/report.html", h.str());
+}
+
+}  // namespace straw::comparison
