@@ -1,0 +1,126 @@
+#include "design.h"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+namespace straw::calibration {
+
+const std::vector<std::string>& calibratable_parameters() {
+  static const std::vector<std::string> p = {"disk_radius_mm", "normal_stiffness_per_area_N_per_m3",
+                                             "shear_stiffness_per_area_N_per_m3"};
+  return p;
+}
+
+CalibrationFactor factor_for(const std::string& parameter) {
+  CalibrationFactor f;
+  f.parameter = parameter;
+  if (parameter == "disk_radius_mm") {
+    f.symbol = "R_b", f.unit = "mm", f.to_si = 1e-3, f.si_key = "disk_radius_m";
+  } else if (parameter == "normal_stiffness_per_area_N_per_m3") {
+    f.symbol = "k_nb", f.unit = "N_per_m3", f.si_key = "normal_stiffness_per_area_N_per_m3";
+  } else if (parameter == "shear_stiffness_per_area_N_per_m3") {
+    f.symbol = "k_tb", f.unit = "N_per_m3", f.si_key = "shear_stiffness_per_area_N_per_m3";
+  } else {
+    throw std::invalid_argument("unknown bond parameter '" + parameter + "'");
+  }
+  return f;
+}
+
+CalibrationSettings read_calibration(const Table& root) {
+  CalibrationSettings s;
+  const Table c = root.table("calibration");
+  s.centre_points = static_cast<int>(c.integer_or("centre_points", 3, 0, 100));
+  s.target_GPa = c.number_or("target_GPa", s.target_GPa, positive);
+  s.target_sd_GPa = c.number_or("target_sd_GPa", s.target_sd_GPa, non_negative);
+  s.target_stems = static_cast<int>(c.integer_or("target_stems", s.target_stems, 1, 100000));
+  const std::string tr = c.choice_or("transform", {"none", "sqrt", "log", "log10", "power"}, "none");
+  const double shift = c.number_or("transform_shift", 0.0);
+  std::string spec = tr;
+  if (tr == "power") spec = "power:" + std::to_string(c.number("transform_lambda"));
+  try {
+    s.transform = Transform::parse(spec, shift);
+  } catch (const std::invalid_argument& e) {
+    c.fail("transform", e.what());
+  }
+  s.surface_samples = static_cast<int>(c.integer_or("surface_samples", s.surface_samples, 3, 2001));
+  s.pick_rule = c.choice_or("pick_rule", {"nearest-centre", "nearest-paper"}, s.pick_rule);
+
+  std::set<std::string> seen;
+  for (const Table& f : c.array_of_tables("factor")) {
+    const std::string parameter = f.choice("parameter", calibratable_parameters());
+    if (!seen.insert(parameter).second) f.fail("parameter", "'" + parameter + "' is listed twice");
+    CalibrationFactor cf = factor_for(parameter);
+    cf.low = f.number("low", positive);
+    cf.high = f.number("high", positive);
+    if (!(cf.high > cf.low)) f.fail("high", "must be larger than low (" + std::to_string(cf.low) + ")");
+    cf.sensitivity_levels = f.number_array("sensitivity_levels", positive);
+    if (cf.sensitivity_levels.empty()) f.fail("sensitivity_levels", "needs at least one level");
+    cf.sensitivity_base = f.number("sensitivity_base", positive);
+    cf.log_axis = f.boolean_or("log_axis", false);
+    f.finish();
+    s.factors.push_back(cf);
+  }
+  if (s.factors.empty()) c.fail("factor", "at least one [[calibration.factor]] is needed");
+  c.finish();
+  return s;
+}
+
+std::vector<std::vector<double>> box_behnken_coded(int k, int centre_points) {
+  if (k < 2) throw std::invalid_argument("a Box-Behnken design needs at least 2 factors");
+  std::vector<std::vector<double>> pts;
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j)
+      for (int b = -1; b <= 1; b += 2)
+        for (int a = -1; a <= 1; a += 2) {
+          std::vector<double> x(k, 0.0);
+          x[i] = a;
+          x[j] = b;
+          pts.push_back(x);
+        }
+  for (int c = 0; c < centre_points; ++c) pts.push_back(std::vector<double>(k, 0.0));
+  return pts;
+}
+
+std::vector<DesignRun> box_behnken(const std::vector<CalibrationFactor>& factors, int centre_points) {
+  std::vector<DesignRun> runs;
+  const auto pts = box_behnken_coded(static_cast<int>(factors.size()), centre_points);
+  for (std::size_t r = 0; r < pts.size(); ++r) {
+    DesignRun run;
+    char id[32];
+    std::snprintf(id, sizeof id, "bbd-%02zu", r + 1);
+    run.id = id;
+    run.group = "bbd";
+    run.coded = pts[r];
+    for (std::size_t f = 0; f < factors.size(); ++f) run.actual.push_back(factors[f].coding().actual(pts[r][f]));
+    runs.push_back(run);
+  }
+  return runs;
+}
+
+std::vector<DesignRun> single_factor_design(const std::vector<CalibrationFactor>& factors) {
+  std::vector<DesignRun> runs;
+  int number = 0;
+  for (std::size_t f = 0; f < factors.size(); ++f)
+    for (std::size_t l = 0; l < factors[f].sensitivity_levels.size(); ++l) {
+      DesignRun run;
+      char id[32];
+      std::snprintf(id, sizeof id, "sf-%02d", ++number);
+      run.id = id;
+      run.group = factors[f].symbol;
+      for (std::size_t g = 0; g < factors.size(); ++g)
+        run.actual.push_back(g == f ? factors[f].sensitivity_levels[l] : factors[g].sensitivity_base);
+      for (std::size_t g = 0; g < factors.size(); ++g) run.coded.push_back(factors[g].coding().coded(run.actual[g]));
+      runs.push_back(run);
+    }
+  return runs;
+}
+
+nlohmann::json run_parameters(const std::vector<CalibrationFactor>& factors, const std::vector<double>& actual) {
+  nlohmann::json p = nlohmann::json::object();
+  for (std::size_t f = 0; f < factors.size(); ++f) p[factors[f].si_key] = actual[f] * factors[f].to_si;
+  return p;
+}
+
+}  // namespace straw::calibration

@@ -1,0 +1,66 @@
+// Designs of section 2.3-2.4: the single-factor sensitivity design of Table 2 and the Box-Behnken
+// design of Table 3, and the [calibration] section of a case file that sets their levels.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "case_file.h"
+#include "response_surface.h"
+
+namespace straw::calibration {
+
+/// One calibrated bond parameter, in the unit its case-file key names.
+struct CalibrationFactor {
+  std::string parameter;  // disk_radius_mm | normal_stiffness_per_area_N_per_m3 | shear_stiffness_per_area_N_per_m3
+  std::string symbol;     // R_b, k_nb, k_tb
+  std::string unit;       // mm, N_per_m3
+  double to_si = 1.0;     // factor from `unit` to SI
+  std::string si_key;     // key of the SI value in a run's parameters: disk_radius_m, ...
+  double low = 0, high = 0;                 // BBD levels -1 and +1 (Table 3)
+  std::vector<double> sensitivity_levels;   // Table 2
+  double sensitivity_base = 0;              // value while another factor is swept (Table 2 "conditions")
+  bool log_axis = false;                    // Fig. 5b, 5c
+  std::string column() const { return symbol + "_" + unit; }  // R_b_mm
+  CodedFactor coding() const { return {column(), low, high}; }
+};
+
+/// Names of the bond parameters a factor may calibrate, with units.
+const std::vector<std::string>& calibratable_parameters();
+/// A factor for `parameter` (symbol, unit, SI key filled in); throws std::invalid_argument if unknown.
+CalibrationFactor factor_for(const std::string& parameter);
+
+struct CalibrationSettings {
+  std::vector<CalibrationFactor> factors;
+  int centre_points = 3;
+  double target_GPa = 1.9363;     // section 3.1
+  double target_sd_GPa = 0.7615;  // section 3.1, 21 stems
+  int target_stems = 21;
+  Transform transform;            // applied to E_GPa before fitting Eq. 9
+  int surface_samples = 41;       // grid per free coded factor when sampling the solution surface
+  std::string pick_rule = "nearest-centre";
+};
+/// Read [calibration] (errors name file, line, key); finish()es the tables it reads.
+CalibrationSettings read_calibration(const Table& root);
+
+/// One run of a design: coded and actual factor values.
+struct DesignRun {
+  std::string id;     // "bbd-01", "R_b-3"
+  std::string group;  // which sweep (for sensitivity: the factor swept)
+  std::vector<double> coded;
+  std::vector<double> actual;  // in the factors' units
+};
+
+/// Coded Box-Behnken points for k factors: for every pair (i < j) the four (+-1, +-1) edge
+/// midpoints with the other factors at 0, in Table 4's order, then `centre_points` centres.
+std::vector<std::vector<double>> box_behnken_coded(int k, int centre_points);
+std::vector<DesignRun> box_behnken(const std::vector<CalibrationFactor>& factors, int centre_points);
+
+/// Table 2: each factor over its sensitivity levels, the others at their bases.
+std::vector<DesignRun> single_factor_design(const std::vector<CalibrationFactor>& factors);
+
+/// A run's model parameters in SI (keys: the factors' si_key).
+nlohmann::json run_parameters(const std::vector<CalibrationFactor>& factors, const std::vector<double>& actual);
+
+}  // namespace straw::calibration
