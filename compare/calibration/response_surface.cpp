@@ -466,6 +466,7 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
 
   // Coefficient standard errors and 95 % intervals: cov(beta) = s^2 (X'X)^-1.
   const Eigen::MatrixXd XtXi = (X.transpose() * X).ldlt().solve(Eigen::MatrixXd::Identity(p, p));
+  fit.xtx_inverse = XtXi;
   for (int t = 0; t < p; ++t) {
     if (has_residual_df) {
       const double se = std::sqrt(*ms_res * XtXi(t, t));
@@ -544,6 +545,12 @@ Eigen::VectorXd ResponseSurfaceFit::coded_of(const Eigen::VectorXd& actual) cons
 
 double ResponseSurfaceFit::predict_transformed_coded(const Eigen::VectorXd& coded) const {
   return terms.row(coded).dot(coefficients_coded);
+}
+
+std::optional<double> ResponseSurfaceFit::prediction_se_coded(const Eigen::VectorXd& coded) const {
+  if (df_residual <= 0) return std::nullopt;
+  const Eigen::RowVectorXd x = terms.row(coded);
+  return std::sqrt(ss_residual / df_residual * (x * xtx_inverse * x.transpose())(0, 0));
 }
 
 double ResponseSurfaceFit::predict_actual(const Eigen::VectorXd& actual) const {

@@ -96,6 +96,10 @@ struct ResponseSurfaceFit {
   std::vector<std::string> notes;            // explanations (pure error zero, leverage 1, ...)
 
   Eigen::VectorXd transformed_response, fitted, residuals, leverage;
+  Eigen::MatrixXd xtx_inverse;  // (X'X)^-1 of the coded model matrix
+
+  /// Standard error of the mean prediction (transformed scale) at coded factors; empty without residual df.
+  std::optional<double> prediction_se_coded(const Eigen::VectorXd& coded) const;
 
   /// Model prediction on the transformed scale at coded factors.
   double predict_transformed_coded(const Eigen::VectorXd& coded) const;

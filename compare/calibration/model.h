@@ -1,0 +1,27 @@
+// The models a calibration sweep can drive, chosen by name:
+//   dem        the DEM three-point bending test (dem/dem_bending_test.h), through dem_adapter.cpp
+//   synthetic  a closed-form stand-in with the qualitative trends of Fig. 5, for testing sweeps,
+//              fits and solving without the DEM.  It is NOT a model of the straw.
+// Parameters (SI): disk_radius_m, normal_stiffness_per_area_N_per_m3, shear_stiffness_per_area_N_per_m3.
+// Result: at least E_GPa (the Eq. 6 modulus); the DEM adds its summary under "dem".
+#pragma once
+
+#include <string>
+
+#include "sweep.h"
+
+namespace straw::calibration {
+
+/// A model for the case file `case_path`; throws InputError for a bad case file, and
+/// std::runtime_error when the model is not available in this build.
+RunModel make_model(const std::string& name, const std::string& case_path);
+
+/// The synthetic model: E = c R_b^2 / (1/k_nb + 0.5/k_tb) (GPa with R_b in mm), c = 0.043 GPa m^3/(N mm^2).
+double synthetic_modulus_GPa(double disk_radius_m, double k_nb, double k_tb);
+
+/// The DEM adapter (dem_adapter.cpp): the only place that calls the DEM engine.
+RunModel make_dem_model(const std::string& case_path);
+/// Whether the DEM engine is linked into this build.
+bool dem_engine_available();
+
+}  // namespace straw::calibration

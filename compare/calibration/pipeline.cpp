@@ -1,0 +1,402 @@
+#include "pipeline.h"
+
+#include <gsl/gsl_cdf.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "case_file.h"
+#include "design_table.h"
+#include "model.h"
+#include "plot.h"
+#include "response_surface.h"
+#include "results.h"
+#include "solve.h"
+
+namespace straw::calibration {
+
+namespace {
+
+ClosedFormRoute& closed_form_route() {
+  static ClosedFormRoute r;
+  return r;
+}
+std::string& closed_form_description() {
+  static std::string d;
+  return d;
+}
+
+CalibrationSettings load_settings(const std::string& case_path) {
+  auto file = CaseFile::load(case_path);
+  file->check_top_level(known_case_sections());
+  return read_calibration(file->root());
+}
+
+std::vector<SweepRun> sweep_runs(const std::vector<DesignRun>& design, const std::vector<CalibrationFactor>& f) {
+  std::vector<SweepRun> runs;
+  for (const auto& d : design) runs.push_back({d.id, run_parameters(f, d.actual)});
+  return runs;
+}
+
+SweepOptions sweep_options(const PipelineOptions& o, const std::string& dir, const std::string& label) {
+  SweepOptions s;
+  s.dir = dir;
+  s.jobs = o.jobs;
+  s.progress = o.progress;
+  s.label = label;
+  s.distribution = o.distribution;
+  return s;
+}
+
+double modulus_of(const nlohmann::json& result, const std::string& where) {
+  if (!result.contains("E_GPa") || !result["E_GPa"].is_number())
+    throw std::runtime_error(where + ": the model result has no E_GPa");
+  return result["E_GPa"].get<double>();
+}
+
+DesignTable design_table(const std::vector<DesignRun>& design, const std::vector<CalibrationFactor>& f,
+                         const std::vector<nlohmann::json>& results, const std::string& source) {
+  DesignTable t;
+  t.source = source;
+  for (const auto& c : f) t.factor_names.push_back(c.column());
+  t.response_name = "E_GPa";
+  t.actual.resize(design.size(), f.size());
+  t.response.resize(design.size());
+  for (std::size_t i = 0; i < design.size(); ++i) {
+    t.run_ids.push_back(std::to_string(i + 1));
+    t.lines.push_back(0);
+    for (std::size_t c = 0; c < f.size(); ++c) t.actual(i, c) = design[i].actual[c];
+    t.response(i) = modulus_of(results[i], "run " + design[i].id);
+  }
+  return t;
+}
+
+std::string fmt(double v, int d = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", d, v);
+  return b;
+}
+std::string sci(double v, int d = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*e", d, v);
+  return b;
+}
+
+}  // namespace
+
+void set_closed_form_route(ClosedFormRoute route, std::string description) {
+  closed_form_route() = std::move(route);
+  closed_form_description() = std::move(description);
+}
+
+nlohmann::json run_sensitivity(const PipelineOptions& o) {
+  const CalibrationSettings s = load_settings(o.case_path);
+  const RunModel model = make_model(o.model, o.case_path);
+  const auto design = single_factor_design(s.factors);
+  const auto outcome = run_sweep(sweep_runs(design, s.factors), model, sweep_options(o, o.out_dir, "sensitivity"));
+  nlohmann::json summary = {{"runs", design.size()},          {"executed", outcome.executed},
+                            {"reused", outcome.reused},       {"wall_s", outcome.wall_s},
+                            {"model", o.model},               {"out", o.out_dir}};
+  if (o.distribution.rank != 0) return summary;
+
+  const DesignTable t = design_table(design, s.factors, outcome.results, o.out_dir);
+  write_file_atomic(o.out_dir + "/sensitivity.csv",
+                    design_table_csv(t, "Table 2 single-factor design, model " + o.model + ", case " + o.case_path));
+  // Fig. 5: one panel per factor, from its own CSV (plots rebuild from these files).
+  const char* panel = "abcdefgh";
+  nlohmann::json panels = nlohmann::json::array();
+  for (std::size_t f = 0; f < s.factors.size(); ++f) {
+    const auto& fac = s.factors[f];
+    CsvTable csv;
+    csv.columns = {fac.column(), "E_GPa"};
+    for (std::size_t i = 0; i < design.size(); ++i)
+      if (design[i].group == fac.symbol) csv.rows.push_back({design[i].actual[f], t.response(i)});
+    const std::string stem = o.out_dir + "/fig5" + std::string(1, panel[f % 8]) + "_" + fac.symbol;
+    write_csv(stem + ".csv", csv);
+    const CsvTable back = read_csv(stem + ".csv");
+    Plot p;
+    p.title = std::string("Fig. 5") + panel[f % 8] + ": modulus against " + fac.symbol + " (" + o.model + ")";
+    p.x_label = fac.symbol + " (" + fac.unit + ")";
+    p.y_label = "E (GPa)";
+    p.log_x = fac.log_axis;
+    PlotSeries ser;
+    ser.label = o.model;
+    ser.style = "linespoints";
+    for (const auto& r : back.rows) {
+      ser.x.push_back(r[0]);
+      ser.y.push_back(r[1]);
+    }
+    p.series.push_back(ser);
+    write_plot(stem + ".svg", p);
+    double lo = 1e300, hi = -1e300;
+    for (double y : ser.y) lo = std::min(lo, y), hi = std::max(hi, y);
+    panels.push_back({{"factor", fac.symbol}, {"csv", stem + ".csv"}, {"svg", stem + ".svg"},
+                      {"E_min_GPa", lo}, {"E_max_GPa", hi}});
+  }
+  summary["panels"] = panels;
+  write_json(o.out_dir + "/sensitivity.json", summary);
+  return summary;
+}
+
+nlohmann::json run_bbd(const PipelineOptions& o) {
+  const CalibrationSettings s = load_settings(o.case_path);
+  const RunModel model = make_model(o.model, o.case_path);
+  const auto design = box_behnken(s.factors, s.centre_points);
+  const auto outcome = run_sweep(sweep_runs(design, s.factors), model, sweep_options(o, o.out_dir, "bbd"));
+  nlohmann::json summary = {{"runs", design.size()},    {"executed", outcome.executed},
+                            {"reused", outcome.reused}, {"replicates_shared", outcome.replicates},
+                            {"wall_s", outcome.wall_s}, {"model", o.model}};
+  if (o.distribution.rank != 0) return summary;
+
+  const DesignTable t = design_table(design, s.factors, outcome.results, o.out_dir + "/table4.csv");
+  write_file_atomic(o.out_dir + "/table4.csv",
+                    design_table_csv(t, "Box-Behnken design (Table 3 levels), model " + o.model + ", case " +
+                                            o.case_path + "\nanalyse with: straw anova " + o.out_dir +
+                                            "/table4.csv --transform " + s.transform.name() + " --shift " +
+                                            std::to_string(s.transform.shift)));
+  // Table 4 as printed: coded levels and the modulus.
+  {
+    std::ostringstream c;
+    c.precision(10);
+    c << "run";
+    for (const auto& f : s.factors) c << "," << f.symbol << "_coded";
+    c << ",E_GPa\n";
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      c << i + 1;
+      for (double x : design[i].coded) c << "," << x;
+      c << "," << t.response(i) << "\n";
+    }
+    write_file_atomic(o.out_dir + "/table4_coded.csv", c.str());
+  }
+  std::vector<CodedFactor> coding;
+  for (const auto& f : s.factors) coding.push_back(f.coding());
+  const ResponseSurfaceFit fit = fit_quadratic(t, s.transform, coding);
+  nlohmann::json j = fit.to_json();
+  try {
+    j["box_cox"] = box_cox(t, s.transform.shift, coding).to_json();
+  } catch (const std::exception& e) {
+    j["box_cox"] = {{"why_not", e.what()}};
+  }
+  write_json(o.out_dir + "/anova.json", j);
+  write_file_atomic(o.out_dir + "/anova.txt", fit.report());
+  summary["r_squared"] = fit.r_squared;
+  summary["adeq_precision"] = fit.adeq_precision.to_json();
+  summary["table4_csv"] = o.out_dir + "/table4.csv";
+  write_json(o.out_dir + "/bbd.json", summary);
+  return summary;
+}
+
+nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c) {
+  const CalibrationSettings s = load_settings(o.case_path);
+  const double target = c.target_GPa.value_or(s.target_GPa);
+  const double sd = c.target_sd_GPa.value_or(s.target_sd_GPa);
+  if (!(target > 0)) throw InputError("command line", 0, "--target-GPa", "must be positive");
+  if (!(sd >= 0)) throw InputError("command line", 0, "--sd-GPa", "must be non-negative");
+  const auto t0 = std::chrono::steady_clock::now();
+
+  PipelineOptions bo = o;
+  bo.out_dir = c.bbd_dir.empty() ? o.out_dir + "/bbd" : c.bbd_dir;
+  const nlohmann::json bbd = run_bbd(bo);
+  if (o.distribution.rank != 0) {
+    return bbd;  // ranks > 0 only help with the BBD sweep
+  }
+  const DesignTable t = read_design_table(bo.out_dir + "/table4.csv");
+  std::vector<CodedFactor> coding;
+  for (const auto& f : s.factors) coding.push_back(f.coding());
+  const ResponseSurfaceFit fit = fit_quadratic(t, s.transform, coding);
+  const int k = static_cast<int>(s.factors.size());
+
+  // The solution surface: sampled in every chart (solve for each factor in turn).
+  nlohmann::json result;
+  result["target_GPa"] = target;
+  result["target_sd_GPa"] = sd;
+  result["transform"] = fit.transform.describe("E_GPa");
+  result["equation_actual"] = fit.equation_actual();
+  result["bbd_dir"] = bo.out_dir;
+  std::ostringstream surf;
+  surf.precision(10);
+  surf << "# points of the design box where the fitted surface predicts " << target << " GPa\n";
+  surf << "solved_for,branch";
+  for (const auto& f : s.factors) surf << "," << f.column();
+  for (const auto& f : s.factors) surf << "," << f.symbol << "_coded";
+  surf << "\n";
+  int points = 0;
+  for (int f = 0; f < k; ++f)
+    for (const auto& p : sample_solution_surface(fit, target, s.surface_samples, f)) {
+      surf << s.factors[f].symbol << "," << p.branch;
+      for (int g = 0; g < k; ++g) surf << "," << s.factors[g].coding().actual(p.coded(g));
+      for (int g = 0; g < k; ++g) surf << "," << p.coded(g);
+      surf << "\n";
+      ++points;
+    }
+  write_file_atomic(o.out_dir + "/solution_surface.csv", surf.str());
+  result["solution_surface"] = {{"csv", o.out_dir + "/solution_surface.csv"}, {"points", points},
+                                {"samples_per_axis", s.surface_samples}};
+  if (points == 0)
+    throw std::runtime_error("the fitted surface does not reach " + fmt(target) +
+                             " GPa anywhere in the design box: no calibration is possible with this design");
+
+  // Plot: the first factor needed for the target, against the second, one line per level of the third.
+  if (k == 3) {
+    Plot p;
+    p.title = "Solutions of E = " + fmt(target) + " GPa (fitted surface)";
+    p.x_label = s.factors[1].symbol + " (" + s.factors[1].unit + ")";
+    p.y_label = s.factors[0].symbol + " (" + s.factors[0].unit + ")";
+    p.log_x = s.factors[1].log_axis;
+    for (double c3 : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+      for (int branch = 0; branch < 2; ++branch) {
+        PlotSeries ser;
+        char lab[128];
+        std::snprintf(lab, sizeof lab, "%s = %.3g %s%s", s.factors[2].symbol.c_str(), s.factors[2].coding().actual(c3),
+                      s.factors[2].unit.c_str(), branch ? " (2nd root)" : "");
+        ser.label = lab;
+        bool any = false;
+        for (int i = 0; i < 201; ++i) {
+          Eigen::VectorXd x(3);
+          x << 0, -1 + 2.0 * i / 200, c3;
+          const auto r = roots_along(fit, x, 0, target);
+          ser.x.push_back(s.factors[1].coding().actual(x(1)));
+          if (static_cast<int>(r.size()) > branch) {
+            ser.y.push_back(s.factors[0].coding().actual(r[branch]));
+            any = true;
+          } else {
+            ser.y.push_back(std::nan(""));
+          }
+        }
+        if (any) p.series.push_back(ser);
+      }
+    }
+    write_plot(o.out_dir + "/solution_surface.svg", p);
+    result["solution_surface"]["svg"] = o.out_dir + "/solution_surface.svg";
+  }
+
+  // Pick one point by the case file's rule; also the paper's point, for reference.
+  Eigen::VectorXd paper(k);
+  for (int f = 0; f < k; ++f) {
+    const auto& p = s.factors[f].parameter;
+    paper(f) = p == "disk_radius_mm" ? 2.11 : p == "normal_stiffness_per_area_N_per_m3" ? 9.48e9 : 4.67e9;
+  }
+  auto point_json = [&](const PickedSolution& ps) {
+    nlohmann::json j = {{"rule", ps.rule}, {"predicted_E_GPa", ps.predicted}};
+    for (int f = 0; f < k; ++f) {
+      j["actual"][s.factors[f].column()] = ps.actual(f);
+      j["coded"][s.factors[f].symbol] = ps.coded(f);
+    }
+    if (ps.predicted_ci_low) j["predicted_E_ci95_GPa"] = {*ps.predicted_ci_low, *ps.predicted_ci_high};
+    return j;
+  };
+  const PickedSolution picked = pick_solution(fit, target, s.pick_rule, paper, s.surface_samples);
+  result["picked"] = point_json(picked);
+  result["pick_rule"] = s.pick_rule;
+  {
+    nlohmann::json pj;
+    for (int f = 0; f < k; ++f) pj[s.factors[f].column()] = paper(f);
+    pj["predicted_E_GPa"] = fit.predict_actual(paper);
+    pj["paper_simulated_E_GPa"] = 1.8548;
+    result["paper_point"] = pj;
+  }
+
+  // Uncertainty: the stems' scatter (SD) and the uncertainty of the mean (95 % CI, t with n-1 df),
+  // propagated as (a) the picked rule applied to the band's edges, (b) the interval of each
+  // factor, the others held at the picked values, that keeps the prediction inside the band.
+  {
+    const double sem = sd / std::sqrt(static_cast<double>(s.target_stems));
+    const double half95 = gsl_cdf_tdist_Pinv(0.975, std::max(1, s.target_stems - 1)) * sem;
+    nlohmann::json u;
+    u["stems"] = s.target_stems;
+    u["sd_GPa"] = sd;
+    u["mean_ci95_half_width_GPa"] = half95;
+    struct Band {
+      const char* name;
+      double lo, hi;
+    };
+    for (const Band b : {Band{"stem_sd", target - sd, target + sd}, Band{"mean_ci95", target - half95, target + half95}}) {
+      nlohmann::json bj = {{"E_low_GPa", b.lo}, {"E_high_GPa", b.hi}};
+      for (double e : {b.lo, b.hi}) {
+        if (!(e > 0) || !fit.transform.defined_at(e)) continue;
+        try {
+          const auto ps = pick_solution(fit, e, s.pick_rule, paper, s.surface_samples);
+          bj[e == b.lo ? "picked_at_low" : "picked_at_high"] = point_json(ps);
+        } catch (const std::exception& ex) {
+          bj[e == b.lo ? "picked_at_low" : "picked_at_high"] = {{"why_not", ex.what()}};
+        }
+      }
+      for (int f = 0; f < k; ++f) {
+        const auto iv = factor_interval(fit, picked.coded, f, b.lo, b.hi);
+        if (iv)
+          bj["one_at_a_time"][s.factors[f].column()] = {s.factors[f].coding().actual(iv->first),
+                                                        s.factors[f].coding().actual(iv->second)};
+      }
+      u[b.name] = bj;
+    }
+    result["uncertainty"] = u;
+  }
+
+  // Validation: model runs at the picked point and at the paper's point.
+  if (c.validate) {
+    const RunModel model = make_model(o.model, o.case_path);
+    std::vector<SweepRun> runs = {{"picked", run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k))},
+                                  {"paper", run_parameters(s.factors, std::vector<double>(paper.data(), paper.data() + k))}};
+    if (closed_form_route()) {
+      nlohmann::json fixed = run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k));
+      runs.push_back({"closed-form", closed_form_route()(o.case_path, target * 1e9, fixed)});
+    }
+    PipelineOptions vo = o;
+    vo.distribution = Distribution{};  // two runs: this rank does them
+    const auto out = run_sweep(runs, model, sweep_options(vo, o.out_dir + "/validation", "validation"));
+    nlohmann::json v;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const double E = modulus_of(out.results[i], "validation run " + runs[i].id);
+      v[runs[i].id] = {{"parameters", runs[i].parameters}, {"E_GPa", E},
+                       {"relative_error_to_target", (E - target) / target}};
+    }
+    v["paper"]["paper_reported_E_GPa"] = 1.8548;
+    v["paper"]["paper_reported_relative_error"] = (1.8548 - 1.9363) / 1.9363;
+    result["validation"] = v;
+  }
+  result["closed_form_route"] = closed_form_route()
+                                    ? nlohmann::json{{"status", "validated above as run 'closed-form'"},
+                                                     {"description", closed_form_description()}}
+                                    : nlohmann::json{{"status", "not provided (hook: set_closed_form_route in "
+                                                                "compare/calibration/pipeline.h)"}};
+  result["model"] = o.model;
+  result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_json(o.out_dir + "/calibration.json", result);
+
+  std::ostringstream txt;
+  txt << "Calibration to E = " << fmt(target) << " GPa (SD " << fmt(sd) << " GPa), model " << o.model << "\n";
+  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << fmt(fit.r_squared) << ", Adeq Precision "
+      << fit.adeq_precision.text(2) << "\n";
+  txt << "solution surface: " << points << " sampled points -> " << o.out_dir << "/solution_surface.csv\n";
+  txt << "picked (" << s.pick_rule << "):";
+  for (int f = 0; f < k; ++f) txt << " " << s.factors[f].symbol << " = " << sci(picked.actual(f), 4) << " " << s.factors[f].unit;
+  txt << ", predicted " << fmt(picked.predicted) << " GPa\n";
+  txt << "paper's point (2.11 mm, 9.48e9, 4.67e9): predicted " << fmt(result["paper_point"]["predicted_E_GPa"].get<double>())
+      << " GPa\n";
+  if (result.contains("validation")) {
+    for (const char* id : {"picked", "paper", "closed-form"})
+      if (result["validation"].contains(id) && result["validation"][id].contains("E_GPa"))
+        txt << "validation run '" << id << "': E = " << fmt(result["validation"][id]["E_GPa"].get<double>())
+            << " GPa, relative error " << fmt(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
+            << " %\n";
+    txt << "(paper: 1.8548 vs 1.9363 GPa, -4.21 %)\n";
+  }
+  for (const char* band : {"stem_sd", "mean_ci95"}) {
+    const auto& b = result["uncertainty"][band];
+    txt << "E in [" << fmt(b["E_low_GPa"].get<double>()) << ", " << fmt(b["E_high_GPa"].get<double>()) << "] GPa ("
+        << band << "), one factor at a time:";
+    if (b.contains("one_at_a_time"))
+      for (auto it = b["one_at_a_time"].begin(); it != b["one_at_a_time"].end(); ++it)
+        txt << " " << it.key() << " [" << sci((*it)[0].get<double>(), 3) << ", " << sci((*it)[1].get<double>(), 3) << "]";
+    txt << "\n";
+  }
+  write_file_atomic(o.out_dir + "/calibration.txt", txt.str());
+  result["text"] = txt.str();
+  return result;
+}
+
+}  // namespace straw::calibration

@@ -1,0 +1,49 @@
+// The paper's calibration route as commands: the Table 2 sweep and Fig. 5, the Box-Behnken sweep
+// and its analysis (Tables 4 and 5), solving for a target, validation and uncertainty.
+// Each step reads the case file, drives the model through the sweep engine and writes result files
+// (CSV, JSON, SVG) under its output folder; rerunning a step reuses the stored runs.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "design.h"
+#include "sweep.h"
+
+namespace straw::calibration {
+
+struct PipelineOptions {
+  std::string case_path;
+  std::string out_dir;
+  std::string model = "dem";  // dem | synthetic
+  int jobs = 1;
+  bool progress = true;
+  Distribution distribution;
+};
+
+/// Table 2 design, 15 runs; writes sensitivity.csv, fig5{a,b,c}_*.csv and .svg.  Returns a summary.
+nlohmann::json run_sensitivity(const PipelineOptions& o);
+
+/// Table 3 design; writes table4.csv (actual units, readable by `straw anova`), table4_coded.csv,
+/// anova.json, anova.txt.
+nlohmann::json run_bbd(const PipelineOptions& o);
+
+struct CalibrateOptions {
+  std::optional<double> target_GPa, target_sd_GPa;  // default: the case file's
+  std::string bbd_dir;                              // default: OUT/bbd
+  bool validate = true;
+};
+/// BBD (reused if stored), fit, solution surface (CSV + SVG), picked point, validation runs,
+/// uncertainty; writes calibration.json and calibration.txt.
+nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c);
+
+/// Hook for the comparison layer's closed-form bond-to-beam route (issue 5, item 5): when set, it
+/// returns bond parameters (SI keys as in a run's parameters) that should give `target_Pa`, with
+/// the factors not solved for taken from `fixed` (SI).  calibrate then validates them with a model
+/// run and reports both routes.  Not set by this layer.
+using ClosedFormRoute =
+    std::function<nlohmann::json(const std::string& case_path, double target_Pa, const nlohmann::json& fixed)>;
+void set_closed_form_route(ClosedFormRoute route, std::string description);
+
+}  // namespace straw::calibration

@@ -1,0 +1,186 @@
+#include "sweep.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "results.h"
+
+namespace straw::calibration {
+
+namespace fs = std::filesystem;
+
+std::string run_file(const std::string& dir, const std::string& id) { return dir + "/runs/" + id + ".json"; }
+
+namespace {
+
+void check_id(const std::string& id) {
+  if (id.empty()) throw std::invalid_argument("sweep: empty run id");
+  for (char c : id)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+      throw std::invalid_argument("sweep: run id '" + id + "' has a character not allowed in file names");
+}
+
+// A finished run on disk, or nothing.  A file that does not parse was not written by us
+// (ours are renamed into place whole): it is an error, not silently redone.
+std::optional<nlohmann::json> load_finished(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not a valid run result (" + std::string(e.what()) +
+                             "); remove it to have the run redone");
+  }
+}
+
+// Temporary files left by a process killed between write and rename.
+void remove_stale_temporaries(const std::string& runs_dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(runs_dir, ec))
+    if (e.path().filename().string().find(".json.tmp.") != std::string::npos) fs::remove(e.path(), ec);
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, std::string label, int total)
+      : enabled_(enabled && ::isatty(2)), label_(std::move(label)), total_(total),
+        start_(std::chrono::steady_clock::now()) {}
+  void update(int done, int reused) {
+    if (!enabled_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int width = 30;
+    const int fill = total_ ? width * done / total_ : width;
+    const int fresh = done - reused;
+    const double eta = fresh > 0 ? el / fresh * (total_ - done) : 0;
+    std::fprintf(stderr, "\r%s [%s%s] %d/%d runs (%d reused)  %.0f s elapsed, ~%.0f s left ", label_.c_str(),
+                 std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), done, total_, reused, el,
+                 eta);
+    if (done == total_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::string label_;
+  int total_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model, const SweepOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.dir.empty()) throw std::invalid_argument("sweep: no output folder");
+  if (o.jobs < 1) throw std::invalid_argument("sweep: --jobs must be at least 1");
+  const std::string runs_dir = o.dir + "/runs";
+  make_directories(runs_dir);
+  const Distribution& dist = o.distribution;
+  if (dist.rank == 0) remove_stale_temporaries(runs_dir);
+  if (dist.barrier) dist.barrier();
+
+  // Replicates: a run with the same parameters as an earlier one is served by that one.
+  std::vector<int> source(runs.size());
+  std::map<std::string, int> first_of;
+  std::map<std::string, int> ids;
+  SweepOutcome out;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    check_id(runs[i].id);
+    if (!ids.emplace(runs[i].id, static_cast<int>(i)).second)
+      throw std::invalid_argument("sweep: run id '" + runs[i].id + "' appears twice");
+    const std::string key = runs[i].parameters.dump();
+    auto [it, inserted] = first_of.emplace(key, static_cast<int>(i));
+    source[i] = o.share_identical ? it->second : static_cast<int>(i);
+    if (source[i] != static_cast<int>(i)) ++out.replicates;
+  }
+
+  // What is already done, and what this rank must do.
+  std::vector<int> pending;
+  int reused = 0, unique = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (source[i] != static_cast<int>(i)) continue;
+    ++unique;
+    const std::string path = run_file(o.dir, runs[i].id);
+    if (auto done = load_finished(path)) {
+      if (!done->contains("parameters") || (*done)["parameters"] != runs[i].parameters)
+        throw std::runtime_error(path + ": this finished run has other parameters than the sweep asks for (" +
+                                 (done->contains("parameters") ? (*done)["parameters"].dump() : "none") + " vs " +
+                                 runs[i].parameters.dump() + "); use another --out folder");
+      ++reused;
+      continue;
+    }
+    pending.push_back(static_cast<int>(i));
+  }
+  out.reused = reused;
+  std::vector<int> mine;
+  for (std::size_t k = 0; k < pending.size(); ++k)
+    if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(pending[k]);
+
+  ProgressBar bar(o.progress && dist.rank == 0, o.label, dist.size == 1 ? unique : static_cast<int>(mine.size()) + reused);
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{reused}, executed{0};
+  std::atomic<bool> stop{false};
+  std::mutex error_mutex;
+  std::string first_error;
+  bar.update(done, reused);
+
+  auto worker = [&] {
+    while (!stop) {
+      const std::size_t k = next++;
+      if (k >= mine.size()) return;
+      const SweepRun& run = runs[mine[k]];
+      try {
+        const auto r0 = std::chrono::steady_clock::now();
+        nlohmann::json result = model(run.parameters);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+        nlohmann::json record = {{"id", run.id}, {"parameters", run.parameters}, {"result", std::move(result)},
+                                 {"timing", {{"wall_s", wall}}}};
+        write_json(run_file(o.dir, run.id), record);
+        ++executed;
+        bar.update(++done, reused);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = "run " + run.id + " (" + run.parameters.dump() + ") failed: " + e.what();
+        stop = true;
+      }
+    }
+  };
+  const int threads = std::max(1, std::min<int>(o.jobs, static_cast<int>(mine.size())));
+  if (mine.size() <= 1 || threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  out.executed = executed;
+  if (dist.barrier) dist.barrier();
+  if (!first_error.empty())
+    throw std::runtime_error(o.label + ": " + first_error + " (" + std::to_string(done.load()) +
+                             " runs are stored in " + runs_dir + "; rerunning resumes)");
+
+  if (dist.rank == 0) {
+    out.results.resize(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string path = run_file(o.dir, runs[source[i]].id);
+      auto r = load_finished(path);
+      if (!r) throw std::runtime_error(path + ": missing after the sweep (did another rank fail?)");
+      out.results[i] = (*r)["result"];
+    }
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace straw::calibration
