@@ -9,8 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(STRAW_WITH_FEM "Build the deal.II finite-element reference (fem_reference/)" ON)
+option(STRAW_FUZZ "Build libFuzzer harnesses (needs clang: -DCMAKE_CXX_COMPILER=clang++)" OFF)
 option(STRAW_SANITIZE "Build with AddressSanitizer + UBSan (only targets without deal.II)" OFF)
-if(STRAW_SANITIZE)
+if(STRAW_SANITIZE OR STRAW_FUZZ)
   set(STRAW_WITH_FEM OFF CACHE BOOL "" FORCE)
 endif()
 
