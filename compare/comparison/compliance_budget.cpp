@@ -9,6 +9,7 @@ nlohmann::json ComplianceBudget::to_json() const {
           {"bending_mm_per_N", 1e3 * bending_m_per_N},
           {"shear_mm_per_N", 1e3 * shear_m_per_N},
           {"discreteness_mm_per_N", 1e3 * discreteness_m_per_N},
+          {"unexplained_mm_per_N", 1e3 * unexplained_m_per_N},
           {"local_contact_mm_per_N", 1e3 * local_m_per_N},
           {"rig_mm_per_N", 1e3 * rig_m_per_N},
           {"centreline_mm_per_N", 1e3 * centreline_m_per_N()},
@@ -16,6 +17,7 @@ nlohmann::json ComplianceBudget::to_json() const {
           {"share_bending", share(bending_m_per_N)},
           {"share_shear", share(shear_m_per_N)},
           {"share_discreteness", share(discreteness_m_per_N)},
+          {"share_unexplained", share(unexplained_m_per_N)},
           {"share_local_contact", share(local_m_per_N)},
           {"share_rig", share(rig_m_per_N)}};
 }
@@ -26,6 +28,7 @@ ComplianceBudget ComplianceBudget::from_json(const nlohmann::json& j) {
   b.bending_m_per_N = 1e-3 * j.at("bending_mm_per_N").get<double>();
   b.shear_m_per_N = 1e-3 * j.at("shear_mm_per_N").get<double>();
   b.discreteness_m_per_N = 1e-3 * j.at("discreteness_mm_per_N").get<double>();
+  b.unexplained_m_per_N = 1e-3 * j.at("unexplained_mm_per_N").get<double>();
   b.local_m_per_N = 1e-3 * j.at("local_contact_mm_per_N").get<double>();
   b.rig_m_per_N = 1e-3 * j.at("rig_mm_per_N").get<double>();
   return b;

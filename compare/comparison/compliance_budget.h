@@ -16,8 +16,9 @@ struct ComplianceBudget {
   double local_m_per_N = 0;      // nose + support indentation: indenter-measured minus centreline
   double rig_m_per_N = 0;        // load train, support seating (0 for ideal rigs)
   double discreteness_m_per_N = 0;  // chain minus continuum (DEM only)
+  double unexplained_m_per_N = 0;   // measured centreline compliance minus the parts above
   double centreline_m_per_N() const {
-    return bending_m_per_N + shear_m_per_N + discreteness_m_per_N;
+    return bending_m_per_N + shear_m_per_N + discreteness_m_per_N + unexplained_m_per_N;
   }
   double indenter_m_per_N() const { return centreline_m_per_N() + local_m_per_N + rig_m_per_N; }
   nlohmann::json to_json() const;  // mm/N and shares of the indenter total

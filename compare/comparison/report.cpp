@@ -160,12 +160,13 @@ void write_comparison_report(const std::string& dir) {
       auto pct = [&](const char* k) { return fmt(100 * m.at(k).get<double>(), 3) + " %"; };
       b.push_back({html_escape(m.at("model")), fmt(m.at("bending_mm_per_N")), pct("share_bending"),
                    fmt(m.at("shear_mm_per_N")), pct("share_shear"),
-                   fmt(m.at("discreteness_mm_per_N")), fmt(m.at("local_contact_mm_per_N")),
+                   fmt(m.at("discreteness_mm_per_N")), fmt(m.at("unexplained_mm_per_N")),
+                   fmt(m.at("local_contact_mm_per_N")),
                    pct("share_local_contact"), fmt(m.at("rig_mm_per_N")),
                    fmt(m.at("centreline_mm_per_N")), fmt(m.at("indenter_mm_per_N"))});
     }
     h << "<h2>Compliance budget (mm/N; share of the indenter-measured total)</h2>\n"
-      << table_html({"model", "bending", "%", "shear", "%", "discreteness", "local contact", "%",
+      << table_html({"model", "bending", "%", "shear", "%", "discreteness", "unexplained", "local contact", "%",
                      "rig", "centreline total", "indenter total"},
                     b);
   }

@@ -1,0 +1,23 @@
+// `straw compare`: the DEM straw, the FE tube and beam theory of one case, run side by side.
+// Talks to the models only through their public result types (dem/dem_bending_test.h,
+// fem_reference/tube_bending.h, fem_reference/beam/beam_theory.h), writes every result to files,
+// then builds comparison.json and report.html from them.
+#pragma once
+
+#include <string>
+
+#include "agreement.h"
+
+namespace straw::comparison {
+
+struct CompareOptions {
+  std::string out_dir;
+  bool progress = false;
+  bool studies = true;  // run the studies listed under [compare] (span, resolution, rate)
+};
+
+/// Run the case; returns the outcome (gates included).  Writes out_dir/{dem,fem}/..., beam.json,
+/// comparison.json, studies/*.json and report.html.
+ComparisonOutcome run_comparison(const std::string& case_path, const CompareOptions& options);
+
+}  // namespace straw::comparison
