@@ -1,4 +1,122 @@
+// Subcommands of the diagnosis layer:
+//   straw diagnose SERIES_DIR --out DIR      diagnosis.json, curves.csv, report.html
+//   straw diagnose-report DIR                rebuild report.html from DIR's result files
+//   straw synth --mechanism ID --seed N --out DIR   synthetic series with a concealed mechanism
+//   straw diagnose-evaluate --per-class N    blind evaluation, confusion matrix
+//   straw bench diagnose                     a 30-recording series diagnosed, wall time
 #include "cli.h"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "diagnose.h"
+#include "evaluate.h"
+#include "results.h"
+#include "synth.h"
+
 namespace straw::diagnosis {
-void register_commands(CLI::App& /*app*/, CLI::App& /*bench*/) {}
+
+namespace {
+
+struct DiagnoseArgs {
+  std::string series, out, data_dir;
+  bool skip = false, no_report = false;
+  std::vector<std::string> mechanisms;
+  int max_mechanisms = 3;
+};
+
+void print_summary(const Diagnosis& d) {
+  std::cout << "missing_physics: [";
+  for (std::size_t i = 0; i < d.missing_physics.size(); ++i)
+    std::cout << (i ? ", " : "") << d.missing_physics[i];
+  std::cout << "]\nfit_before: rmse_N " << d.before.rmse << "  bic " << d.before.bic
+            << "\nfit_after:  rmse_N " << d.after.rmse << "  bic " << d.after.bic
+            << "\nmismatch bins: " << d.mismatch.size() << "   time " << d.seconds << " s\n";
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app, CLI::App& bench) {
+  auto da = std::make_shared<DiagnoseArgs>();
+  CLI::App* dg = app.add_subcommand("diagnose", "Locate and name the physics missing from a model of a series of recordings");
+  dg->add_option("series", da->series, "series folder (series.toml + recordings)")->required();
+  dg->add_option("--out", da->out, "output folder")->required();
+  dg->add_option("--data-dir", da->data_dir, "folder of the recordings (overrides [series] data_dir)");
+  dg->add_flag("--skip-bad-rows", da->skip, "skip bad rows of the recordings (each one is counted in the report)");
+  dg->add_flag("--no-report", da->no_report, "write diagnosis.json and curves.csv only");
+  dg->add_option("--mechanisms", da->mechanisms, "candidate mechanisms (default: the whole catalogue)")->delimiter(',');
+  dg->add_option("--max-mechanisms", da->max_mechanisms, "at most this many mechanisms are named");
+  dg->callback([da] {
+    const Series s = read_series(da->series, SeriesOptions{da->skip, da->data_dir});
+    DiagnoseOptions o;
+    o.candidates = da->mechanisms;
+    o.max_mechanisms = da->max_mechanisms;
+    const Diagnosis d = diagnose(s, o);
+    write_diagnosis(s, d, da->out);
+    if (!da->no_report) write_report(da->out);
+    print_summary(d);
+    if (s.skipped_rows()) std::cout << "skipped rows: " << s.skipped_rows() << "\n";
+  });
+
+  auto rdir = std::make_shared<std::string>();
+  CLI::App* rp = app.add_subcommand("diagnose-report", "Rebuild report.html of a diagnosis from its result files");
+  rp->add_option("dir", *rdir, "output folder of straw diagnose")->required();
+  rp->callback([rdir] { write_report(*rdir); });
+
+  auto so = std::make_shared<SynthOptions>();
+  auto sout = std::make_shared<std::string>();
+  CLI::App* sy = app.add_subcommand("synth", "Write a synthetic series with a concealed mechanism (or none)");
+  sy->add_option("--mechanism", so->mechanism, "null or a mechanism id")->required();
+  sy->add_option("--seed", so->seed, "random seed");
+  sy->add_option("--specimens", so->specimens, "specimens (3 tests each)");
+  sy->add_option("--rate", so->sample_rate_hz, "sampling rate (Hz)");
+  sy->add_option("--magnitude", so->magnitude, "position in the mechanism's range [0, 1] (default: drawn)");
+  sy->add_option("--format", so->format, "plain | bluehill | semicolon")
+      ->check(CLI::IsMember({"plain", "bluehill", "semicolon"}));
+  sy->add_option("--out", *sout, "output folder")->required();
+  sy->callback([so, sout] {
+    const auto s = synthesize(*so);
+    write_series(s, *sout, so->format);
+    std::cout << "wrote " << s.series.tests.size() << " recordings to " << *sout << "\n";
+  });
+
+  auto eo = std::make_shared<EvaluationOptions>();
+  auto eout = std::make_shared<std::string>();
+  CLI::App* ev = app.add_subcommand("diagnose-evaluate", "Blind evaluation of the diagnosis on synthetic series");
+  ev->add_option("--per-class", eo->per_class, "series per class (null and each mechanism)");
+  ev->add_option("--seed", eo->seed0, "first seed");
+  ev->add_option("--specimens", eo->specimens, "specimens per series");
+  ev->add_option("--classes", eo->classes, "classes to evaluate (default: null and all)")->delimiter(',');
+  ev->add_option("--json", *eout, "write the result as JSON");
+  ev->add_flag("--progress", eo->progress, "one line per series on stderr");
+  ev->callback([eo, eout] {
+    const auto r = evaluate(*eo);
+    std::cout << r.table() << "total time " << r.seconds << " s\n";
+    if (!eout->empty()) write_json(*eout, r.to_json());
+  });
+
+  auto nrec = std::make_shared<int>(30);
+  CLI::App* bd = bench.add_subcommand("diagnose", "Diagnose a synthetic 30-recording series (wall time)");
+  bd->add_option("--recordings", *nrec, "recordings (3 per specimen)");
+  bd->callback([nrec] {
+    namespace fs = std::filesystem;
+    SynthOptions o;
+    o.mechanism = "viscoelasticity";
+    o.seed = 4242;
+    o.specimens = std::max(1, *nrec / 3);
+    const std::string dir = (fs::temp_directory_path() / "straw_bench_diagnose").string();
+    write_series(synthesize(o), dir + "/series", "plain");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Series s = read_series(dir + "/series");
+    const Diagnosis d = diagnose(s);
+    write_diagnosis(s, d, dir + "/out");
+    write_report(dir + "/out");
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    print_summary(d);
+    std::cout << "bench diagnose: " << s.tests.size() << " recordings, " << d.before.n_points
+              << " samples: " << sec << " s (read + diagnose + report)\n";
+  });
+}
+
 }  // namespace straw::diagnosis

@@ -1,0 +1,378 @@
+#include "diagnose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <gsl/gsl_cdf.h>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "results.h"
+
+namespace straw::diagnosis {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Long-run variance of a residual series (Newey-West / Bartlett kernel): the variance of a mean
+// of m neighbouring samples is lrv / m whatever the short-range correlation of the noise.
+double long_run_variance(const std::vector<double>& r) {
+  const std::size_t n = r.size();
+  if (n < 4) return 0;
+  double mean = 0;
+  for (double v : r) mean += v;
+  mean /= static_cast<double>(n);
+  const std::size_t K = std::min<std::size_t>(60, n / 8);
+  auto gamma = [&](std::size_t k) {
+    double s = 0;
+    for (std::size_t i = k; i < n; ++i) s += (r[i] - mean) * (r[i - k] - mean);
+    return s / static_cast<double>(n);
+  };
+  double v = gamma(0);
+  for (std::size_t k = 1; k <= K; ++k) v += 2.0 * (1.0 - static_cast<double>(k) / (K + 1)) * gamma(k);
+  return std::max(v, 0.05 * gamma(0));
+}
+
+struct Bin {
+  std::size_t test, begin, end;
+  std::string segment;
+};
+
+// Bins of every segment: up to 4 per segment, at least 25 samples each.
+std::vector<Bin> make_bins(const Series& s) {
+  std::vector<Bin> bins;
+  for (std::size_t j = 0; j < s.tests.size(); ++j)
+    for (const auto& g : s.tests[j].segments) {
+      const std::size_t n = g.end - g.begin;
+      if (n < 25) continue;
+      const std::size_t nb = std::clamp<std::size_t>(n / 25, 1, 4);
+      for (std::size_t b = 0; b < nb; ++b)
+        bins.push_back({j, g.begin + b * n / nb, g.begin + (b + 1) * n / nb, g.label()});
+    }
+  return bins;
+}
+
+// z of the mean residual in each bin, with the long-run variance of the noise estimate.
+std::vector<double> bin_z(const std::vector<Bin>& bins, const FitResult& fit,
+                          const std::vector<double>& lrv) {
+  std::vector<double> z;
+  for (const auto& b : bins) {
+    double m = 0;
+    for (std::size_t i = b.begin; i < b.end; ++i) m += fit.residual[b.test][i];
+    const double n = static_cast<double>(b.end - b.begin);
+    m /= n;
+    z.push_back(m / std::sqrt(std::max(1e-30, lrv[b.test] / n)));
+  }
+  return z;
+}
+
+FitResult fit_with(const Series& s, const std::vector<std::string>& ids,
+                   const std::vector<double>& base_theta, const SeriesModel& base_model,
+                   const std::shared_ptr<const BeamSimulation>& beam, const FitOptions& fo,
+                   std::unique_ptr<SeriesModel>& model_out) {
+  auto model = std::make_unique<SeriesModel>(s, beam, ids);
+  // Starts: the current best parameters, plus each start of the newly added mechanism.
+  std::vector<double> start(model->size(), 0.0);
+  for (std::size_t k = 0; k < base_model.size(); ++k) start[k] = base_theta[k];
+  const std::size_t m_new = ids.size() - 1;
+  FitResult best;
+  bool have = false;
+  for (const auto& st : model->mechanism(m_new).starts(s)) {
+    auto th = start;
+    for (std::size_t k = 0; k < st.size(); ++k) th[model->mechanism_offset(m_new) + k] = st[k];
+    const auto ta = std::chrono::steady_clock::now();
+    FitResult r = fit_model(*model, th, fo);
+    if (std::getenv("STRAW_DIAGNOSE_DEBUG"))
+      std::fprintf(stderr, "fit %s: %d iterations, %s, logL %.2f, %.3f s\n", ids.back().c_str(),
+                   r.iterations, r.status.c_str(), r.loglik,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count());
+    if (!have || r.loglik > best.loglik) best = std::move(r), have = true;
+  }
+  model_out = std::move(model);
+  return best;
+}
+
+}  // namespace
+
+Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Diagnosis d;
+  auto beam = std::make_shared<const ClosedFormBeam>();
+  std::vector<std::string> candidates = o.candidates.empty() ? mechanism_ids() : o.candidates;
+
+  auto base_model = std::make_unique<SeriesModel>(s, beam, std::vector<std::string>{});
+  d.before = fit_model(*base_model, baseline_start(*base_model), o.fit);
+
+  std::vector<std::string> testable;
+  for (const auto& id : candidates) {
+    const auto idf = make_mechanism(id)->identifiability(s);
+    d.identifiability.push_back({id, idf.statement});
+    if (idf.testable) testable.push_back(id);
+    else d.candidates.push_back({0, id, false, 0, 0, 1, 0, 0, 0, false, idf.statement});
+  }
+
+  FitResult current = d.before;
+  std::unique_ptr<SeriesModel> current_model = std::move(base_model);
+  std::vector<std::string> chosen;
+  const double N = static_cast<double>(d.before.n_points);
+  for (int step = 1; step <= o.max_mechanisms; ++step) {
+    int best = -1;
+    FitResult best_fit;
+    std::unique_ptr<SeriesModel> best_model;
+    for (const auto& id : testable) {
+      if (std::find(chosen.begin(), chosen.end(), id) != chosen.end()) continue;
+      // After the first step only mechanisms that improved the baseline on their own are tried
+      // again (keeps the search linear in the catalogue).
+      if (step > 1 && std::none_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateTest& c) {
+            return c.step == 1 && c.id == id && c.significant;
+          }))
+        continue;
+      auto ids = chosen;
+      ids.push_back(id);
+      std::unique_ptr<SeriesModel> m;
+      FitResult r = fit_with(s, ids, current.theta, *current_model, beam, o.fit, m);
+      CandidateTest c;
+      c.step = step;
+      c.id = id;
+      c.extra_parameters = static_cast<int>(m->size() - current_model->size());
+      c.lr = 2.0 * (r.loglik - current.loglik);
+      const double df = c.extra_parameters;
+      c.p_value = c.lr > 0 ? gsl_cdf_chisq_Q(c.lr / o.thresholds.lr_scale, df) : 1.0;
+      c.threshold = o.thresholds.lr_scale *
+                    gsl_cdf_chisq_Qinv(o.thresholds.alpha / static_cast<double>(candidates.size()), df);
+      c.delta_bic = r.bic - current.bic;
+      c.rmse_N = r.rmse;
+      c.significant = c.lr > c.threshold && c.delta_bic < 0 && r.rmse < current.rmse;
+      // A parameter that is a linear combination of the others is not identified by this series.
+      if (r.covariance.size() > 0) {
+        const std::size_t off = m->mechanism_offset(ids.size() - 1);
+        for (std::size_t a = off; a < m->size(); ++a)
+          for (std::size_t b = 0; b < m->size(); ++b) {
+            if (a == b) continue;
+            const double ca = r.covariance(a, a), cb = r.covariance(b, b);
+            const double corr = ca > 0 && cb > 0 ? r.covariance(a, b) / std::sqrt(ca * cb) : 0;
+            if (std::abs(corr) > 0.999) {
+              c.note = "parameter " + m->names()[a] + " is not separable from " + m->names()[b] +
+                       " (correlation " + std::to_string(corr) + ")";
+              c.significant = false;
+            }
+          }
+      } else {
+        c.note = "covariance not available (singular fit)";
+      }
+      {
+        const auto specs = m->mechanism(ids.size() - 1).parameters();
+        for (std::size_t k = 0; k < specs.size(); ++k)
+          if (specs[k].must_be_positive && r.theta[m->mechanism_offset(ids.size() - 1) + k] <= 0) {
+            c.significant = false;
+            c.note += (c.note.empty() ? "" : "; ") + specs[k].name + " fitted <= 0 (unphysical)";
+          }
+      }
+      if (c.lr < 0) c.note += (c.note.empty() ? "" : "; ") +
+                              std::string("the fit from the starts tried ended below the current model");
+      if (!r.converged) c.note += (c.note.empty() ? "" : "; ") + std::string("fit: ") + r.status;
+      d.candidates.push_back(c);
+      if (c.significant && (best < 0 || r.bic < best_fit.bic)) {
+        best = static_cast<int>(d.candidates.size() - 1);
+        best_fit = std::move(r);
+        best_model = std::move(m);
+      }
+    }
+    if (best < 0) break;
+    chosen.push_back(d.candidates[best].id);
+    current = std::move(best_fit);
+    current_model = std::move(best_model);
+  }
+  d.after = current;
+  d.missing_physics = chosen;
+
+  // Locate: bins of the baseline residual whose mean is far outside the noise of the final model.
+  std::vector<double> lrv;
+  for (std::size_t j = 0; j < s.tests.size(); ++j) lrv.push_back(long_run_variance(d.after.residual[j]));
+  const auto bins = make_bins(s);
+  const auto zb = bin_z(bins, d.before, lrv);
+  const double zcrit = gsl_cdf_ugaussian_Qinv(0.5 * o.thresholds.alpha / std::max<std::size_t>(1, bins.size()));
+  for (std::size_t b = 0; b < bins.size(); ++b) {
+    if (std::abs(zb[b]) < zcrit) continue;
+    const auto& bin = bins[b];
+    const auto& u = s.tests[bin.test].recording.displacement_m;
+    double m = 0;
+    for (std::size_t i = bin.begin; i < bin.end; ++i) m += d.before.residual[bin.test][i];
+    m /= static_cast<double>(bin.end - bin.begin);
+    const double a = 1e3 * u[bin.begin], e = 1e3 * u[bin.end - 1];
+    // Merge with the previous entry when it is the neighbouring bin of the same segment and sign.
+    if (!d.mismatch.empty() && b > 0 && bins[b - 1].test == bin.test &&
+        bins[b - 1].segment == bin.segment && bins[b - 1].end == bin.begin &&
+        d.mismatch.back().test == s.tests[bin.test].id && (d.mismatch.back().z > 0) == (zb[b] > 0) &&
+        std::abs(zb[b - 1]) >= zcrit) {
+      auto& p = d.mismatch.back();
+      p.to_mm = e;
+      if (std::abs(zb[b]) > std::abs(p.z)) p.z = zb[b], p.mean_residual_N = m;
+    } else {
+      d.mismatch.push_back({s.tests[bin.test].id, bin.segment, "", std::min(a, e), std::max(a, e), m, zb[b]});
+      d.mismatch.back().from_mm = a;
+      d.mismatch.back().to_mm = e;
+    }
+  }
+  for (auto& mm : d.mismatch) {
+    std::ostringstream w;
+    w.precision(3);
+    w << "measured force " << (mm.mean_residual_N > 0 ? "above" : "below") << " the baseline by "
+      << std::abs(mm.mean_residual_N) << " N on average (largest bin z = " << mm.z
+      << ", autocorrelation-robust)";
+    mm.description = w.str();
+  }
+
+  // Unexplained: structure left in the final residuals.
+  const auto zf = bin_z(bins, d.after, lrv);
+  double q = 0;
+  for (double z : zf) q += z * z;
+  d.structure_statistic = q;
+  d.structure_bins = static_cast<int>(bins.size());
+  d.structure_threshold = bins.empty() ? 0 :
+      o.thresholds.structure_scale * gsl_cdf_chisq_Qinv(o.thresholds.alpha, static_cast<double>(bins.size()));
+  d.unexplained = !bins.empty() && q > d.structure_threshold;
+  if (d.unexplained) d.missing_physics.push_back("unexplained");
+  (void)N;
+  d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return d;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+nlohmann::json fit_json(const FitResult& f) {
+  return {{"rmse_N", f.rmse},       {"bic", f.bic},           {"log_likelihood", f.loglik},
+          {"points", f.n_points},   {"parameters", f.n_params}, {"mechanisms", f.mechanisms},
+          {"converged", f.converged}, {"status", f.status},     {"iterations", f.iterations}};
+}
+
+double sd_of(const FitResult& f, std::size_t k) {
+  if (f.covariance.size() == 0) return NAN;
+  const double v = f.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+  return v >= 0 ? std::sqrt(v) : NAN;
+}
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
+  nlohmann::json j;
+  j["series"] = {{"name", s.name}, {"material", s.material}, {"dir", s.dir},
+                 {"tests", s.tests.size()}, {"specimens", s.specimens.size()}};
+  j["missing_physics"] = d.missing_physics;
+  nlohmann::json mm = nlohmann::json::array();
+  for (const auto& m : d.mismatch)
+    mm.push_back({{"test", m.test}, {"from_mm", m.from_mm}, {"to_mm", m.to_mm},
+                  {"segment", m.segment}, {"description", m.description},
+                  {"mean_residual_N", m.mean_residual_N}, {"z", m.z}});
+  j["mismatch"] = mm;
+  j["fit_before"] = fit_json(d.before);
+  j["fit_after"] = fit_json(d.after);
+
+  // Parameters of the final model, physical units, with autocorrelation-inflated uncertainty.
+  SeriesModel model(s, std::make_shared<ClosedFormBeam>(), d.after.mechanisms);
+  nlohmann::json par;
+  nlohmann::json E = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.specimens.size(); ++i) {
+    const double v = std::exp(d.after.theta[i]);
+    E.push_back({{"specimen", s.specimens[i].id}, {"E_GPa", v}, {"sd_GPa", num(v * sd_of(d.after, i))},
+                 {"E_baseline_GPa", std::exp(d.before.theta[i])}});
+  }
+  par["modulus"] = E;
+  nlohmann::json off = nlohmann::json::array();
+  for (std::size_t j2 = 0; j2 < s.tests.size(); ++j2) {
+    const std::size_t k = model.offset_param(j2);
+    off.push_back({{"test", s.tests[j2].id}, {"zero_offset_mm", d.after.theta[k]},
+                   {"sd_mm", num(sd_of(d.after, k))}});
+  }
+  par["zero_offset"] = off;
+  nlohmann::json mech = nlohmann::json::object();
+  for (std::size_t m = 0; m < d.after.mechanisms.size(); ++m) {
+    const auto specs = model.mechanism(m).parameters();
+    nlohmann::json pj = nlohmann::json::object();
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      const std::size_t idx = model.mechanism_offset(m) + k;
+      const double internal = d.after.theta[idx];
+      const double v = to_physical(specs[k], internal) * specs[k].display_scale;
+      const double sd = sd_of(d.after, idx);
+      const double sdv = specs[k].transform == Transform::log
+                             ? std::abs(v) * sd
+                             : sd / specs[k].internal_scale * specs[k].display_scale;
+      pj[specs[k].name] = {{"value", v}, {"sd", num(sdv)}};
+    }
+    mech[d.after.mechanisms[m]] = pj;
+  }
+  par["mechanisms"] = mech;
+  j["parameters"] = par;
+
+  nlohmann::json expl = nlohmann::json::array();
+  for (const auto& id : d.after.mechanisms) {
+    auto m = make_mechanism(id);
+    expl.push_back({{"id", id}, {"left_out", m->left_out()}, {"signature", m->signature()}});
+  }
+  j["explanation"] = expl;
+  nlohmann::json cand = nlohmann::json::array();
+  for (const auto& c : d.candidates)
+    cand.push_back({{"step", c.step}, {"id", c.id}, {"testable", c.testable}, {"lr", c.lr},
+                    {"threshold", c.threshold}, {"p_value", c.p_value}, {"delta_bic", c.delta_bic},
+                    {"rmse_N", c.rmse_N}, {"extra_parameters", c.extra_parameters},
+                    {"significant", c.significant}, {"note", c.note}});
+  j["candidates"] = cand;
+  nlohmann::json idf = nlohmann::json::object();
+  for (const auto& [id, st] : d.identifiability) idf[id] = st;
+  j["identifiability"] = idf;
+  j["structure"] = {{"statistic", d.structure_statistic}, {"threshold", d.structure_threshold},
+                    {"bins", d.structure_bins}, {"unexplained", d.unexplained}};
+  nlohmann::json noise = nlohmann::json::array(), ex = nlohmann::json::array();
+  for (std::size_t t = 0; t < s.tests.size(); ++t) {
+    noise.push_back({{"test", s.tests[t].id}, {"rho", d.after.noise[t].rho},
+                     {"innovation_sd_N", d.after.noise[t].sigma}});
+    if (!s.tests[t].excluded_note.empty())
+      ex.push_back({{"test", s.tests[t].id}, {"note", s.tests[t].excluded_note}});
+  }
+  j["noise"] = noise;
+  j["excluded"] = ex;
+  nlohmann::json sk = nlohmann::json::array();
+  for (const auto& t : s.tests)
+    for (const auto& r : t.recording.skipped) sk.push_back({{"file", t.file}, {"line", r.line}, {"reason", r.reason}});
+  j["skipped_rows"] = {{"count", s.skipped_rows()}, {"rows", sk}};
+  j["simulation"] = {
+      {"engine", model.beam().name()},
+      {"rerun_with", d.after.mechanisms},
+      {"rmse_N", d.after.rmse},
+      {"note", "the fitted model is the closed-form simulation re-run with the named mechanisms "
+               "(Timoshenko with the fitted G for shear). FE (low G_LT) and DEM (deformable wall, "
+               "bond damping, support friction) re-runs plug in behind BeamSimulation/Mechanism and "
+               "are not available in this build"}};
+  j["seconds"] = d.seconds;
+  nlohmann::json tests = nlohmann::json::array();
+  for (const auto& t : s.tests)
+    tests.push_back({{"id", t.id}, {"specimen", s.specimens[t.specimen].id}, {"span_mm", t.span_m * 1e3},
+                     {"protocol", t.protocol}, {"samples", t.recording.size()}, {"analysed", t.analysed}});
+  j["tests"] = tests;
+  return j;
+}
+
+void write_diagnosis(const Series& s, const Diagnosis& d, const std::string& out) {
+  make_directories(out);
+  write_json((fs::path(out) / "diagnosis.json").string(), diagnosis_json(s, d));
+  CsvTable c;
+  c.columns = {"test_index", "time_s", "displacement_mm", "force_N", "baseline_N", "final_N"};
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    const auto& r = s.tests[j].recording;
+    for (std::size_t i = 0; i < s.tests[j].analysed; ++i)
+      c.rows.push_back({static_cast<double>(j), r.time_s[i], 1e3 * r.displacement_m[i], r.force_N[i],
+                        d.before.prediction[j][i], d.after.prediction[j][i]});
+  }
+  write_csv((fs::path(out) / "curves.csv").string(), c);
+}
+
+}  // namespace straw::diagnosis

@@ -1,0 +1,67 @@
+// The diagnosis of a series: fit the baseline, locate where it fails, name the missing physics by
+// forward selection over the catalogue (likelihood-ratio tests on an AR(1) noise model, with
+// thresholds calibrated on synthetic null series), refit with it and report before and after.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fit.h"
+#include "series.h"
+
+namespace straw::diagnosis {
+
+/// Selection thresholds.  The likelihood-ratio statistic of a mechanism must exceed
+/// lr_scale x chi2_{1 - alpha/8}(number of its parameters); `unexplained` is declared when the
+/// binned residual statistic exceeds structure_scale x chi2_{1 - alpha}(bins).  The scales absorb
+/// what the AR(1) noise model does not capture; they were set on null series (README: calibration).
+struct Thresholds {
+  double alpha = 0.01;
+  double lr_scale = 1.0;
+  double structure_scale = 1.0;
+};
+
+struct DiagnoseOptions {
+  Thresholds thresholds;
+  int max_mechanisms = 3;
+  std::vector<std::string> candidates;  // default: the whole catalogue
+  FitOptions fit;
+};
+
+struct MismatchEntry {
+  std::string test, segment, description;
+  double from_mm = 0, to_mm = 0, mean_residual_N = 0, z = 0;
+};
+
+struct CandidateTest {
+  int step = 0;
+  std::string id;
+  bool testable = true;
+  double lr = 0, threshold = 0, p_value = 1, delta_bic = 0, rmse_N = 0;
+  int extra_parameters = 0;
+  bool significant = false;
+  std::string note;
+};
+
+struct Diagnosis {
+  std::vector<std::string> missing_physics;  // selected mechanism ids (+ "unexplained")
+  std::vector<MismatchEntry> mismatch;       // where the baseline fails
+  FitResult before, after;
+  std::vector<CandidateTest> candidates;
+  std::vector<std::pair<std::string, std::string>> identifiability;  // id -> statement
+  double structure_statistic = 0, structure_threshold = 0;
+  int structure_bins = 0;
+  bool unexplained = false;
+  double seconds = 0;
+};
+
+Diagnosis diagnose(const Series& series, const DiagnoseOptions& options = {});
+
+/// diagnosis.json (and curves.csv, from which the report is drawn).
+nlohmann::json diagnosis_json(const Series& series, const Diagnosis& d);
+void write_diagnosis(const Series& series, const Diagnosis& d, const std::string& out_dir);
+/// report.html from DIR/diagnosis.json and DIR/curves.csv (rebuildable without re-running).
+void write_report(const std::string& out_dir);
+
+}  // namespace straw::diagnosis

@@ -1,0 +1,121 @@
+#include "evaluate.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "synth.h"
+
+namespace straw::diagnosis {
+
+namespace fs = std::filesystem;
+
+std::string diagnosis_label(const std::vector<std::string>& m) {
+  if (m.empty()) return "none";
+  if (m.size() == 1) return m[0];
+  return "several";
+}
+
+EvaluationResult evaluate(const EvaluationOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EvaluationResult r;
+  r.classes = o.classes;
+  if (r.classes.empty()) {
+    r.classes.push_back("null");
+    for (const auto& id : mechanism_ids()) r.classes.push_back(id);
+  }
+  r.labels.push_back("none");
+  for (const auto& id : mechanism_ids()) r.labels.push_back(id);
+  r.labels.push_back("unexplained");
+  r.labels.push_back("several");
+  r.confusion.assign(r.classes.size(), std::vector<int>(r.labels.size(), 0));
+  r.correct.assign(r.classes.size(), 0);
+  r.total.assign(r.classes.size(), 0);
+  r.series = nlohmann::json::array();
+  const std::string work = o.work_dir.empty()
+                               ? (fs::temp_directory_path() / "straw_diagnosis_eval").string()
+                               : o.work_dir;
+  for (std::size_t c = 0; c < r.classes.size(); ++c) {
+    for (int k = 0; k < o.per_class; ++k) {
+      SynthOptions so;
+      so.mechanism = r.classes[c];
+      so.seed = o.seed0 + 1000 * c + static_cast<unsigned long>(k);
+      so.specimens = o.specimens;
+      const auto syn = synthesize(so);
+      const std::string dir = (fs::path(work) / (r.classes[c] + "_" + std::to_string(so.seed))).string();
+      write_series(syn, dir, "plain");
+      const Series s = read_series(dir);  // through the reader, as a user's series would go
+      const Diagnosis d = diagnose(s, o.diagnose);
+      const std::string label = diagnosis_label(d.missing_physics);
+      const std::string want = r.classes[c] == "null" ? "none" : r.classes[c];
+      std::size_t li = std::find(r.labels.begin(), r.labels.end(), label) - r.labels.begin();
+      if (li == r.labels.size()) li = r.labels.size() - 1;
+      ++r.confusion[c][li];
+      ++r.total[c];
+      if (label == want) ++r.correct[c];
+      const bool named = !d.after.mechanisms.empty();
+      const double ratio = d.after.rmse / d.before.rmse;
+      if (named) {
+        r.worst_rmse_ratio = std::max(r.worst_rmse_ratio, ratio);
+        if (!(d.after.rmse < d.before.rmse && d.after.bic < d.before.bic)) ++r.improvement_failures;
+      }
+      r.series.push_back({{"class", r.classes[c]}, {"seed", so.seed}, {"magnitude", syn.truth["magnitude"]},
+                          {"named", d.missing_physics}, {"rmse_before_N", d.before.rmse},
+                          {"rmse_after_N", d.after.rmse}, {"bic_before", d.before.bic},
+                          {"bic_after", d.after.bic}, {"seconds", d.seconds}});
+      if (o.progress)
+        std::cerr << r.classes[c] << " seed " << so.seed << " m=" << syn.truth["magnitude"]
+                  << " -> " << label << " (" << d.seconds << " s)\n";
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string EvaluationResult::table() const {
+  std::ostringstream s;
+  auto abbrev = [](const std::string& x) { return x.substr(0, 9); };
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%-22s", "concealed \\ named");
+  s << buf;
+  for (const auto& l : labels) {
+    std::snprintf(buf, sizeof buf, " %9s", abbrev(l).c_str());
+    s << buf;
+  }
+  s << "   correct\n";
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    std::snprintf(buf, sizeof buf, "%-22s", classes[c].c_str());
+    s << buf;
+    for (int v : confusion[c]) {
+      std::snprintf(buf, sizeof buf, " %9d", v);
+      s << buf;
+    }
+    std::snprintf(buf, sizeof buf, "   %d/%d (%.0f %%)\n", correct[c], total[c],
+                  total[c] ? 100.0 * correct[c] / total[c] : 0.0);
+    s << buf;
+  }
+  std::snprintf(buf, sizeof buf, "named but no fit improvement: %d; worst rmse after/before: %.3f\n",
+                improvement_failures, worst_rmse_ratio);
+  s << buf;
+  return s.str();
+}
+
+nlohmann::json EvaluationResult::to_json() const {
+  nlohmann::json j;
+  j["classes"] = classes;
+  j["labels"] = labels;
+  j["confusion"] = confusion;
+  j["correct"] = correct;
+  j["total"] = total;
+  j["improvement_failures"] = improvement_failures;
+  j["worst_rmse_ratio"] = worst_rmse_ratio;
+  j["seconds"] = seconds;
+  j["series"] = series;
+  return j;
+}
+
+}  // namespace straw::diagnosis

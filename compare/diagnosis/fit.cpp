@@ -1,0 +1,261 @@
+#include "fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <numbers>
+
+#include "bending_test.h"
+
+namespace straw::diagnosis {
+
+Ar1 fit_ar1(const std::vector<double>& r) {
+  Ar1 a;
+  a.n = r.size();
+  if (r.size() < 3) return a;
+  double s0 = 0, s1 = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    s0 += r[i] * r[i];
+    if (i) s1 += r[i] * r[i - 1];
+  }
+  a.rho = s0 > 0 ? std::clamp(s1 / s0, -0.95, 0.995) : 0.0;
+  // Prais-Winsten: e_0 = sqrt(1-rho^2) r_0, e_t = r_t - rho r_{t-1}.
+  double ss = (1 - a.rho * a.rho) * r[0] * r[0];
+  for (std::size_t i = 1; i < r.size(); ++i) {
+    const double e = r[i] - a.rho * r[i - 1];
+    ss += e * e;
+  }
+  const double n = static_cast<double>(r.size());
+  const double var = std::max(ss / n, 1e-30);
+  a.sigma = std::sqrt(var);
+  a.loglik = -0.5 * n * (std::log(2 * std::numbers::pi * var) + 1.0) +
+             0.5 * std::log(1 - a.rho * a.rho);
+  return a;
+}
+
+std::vector<double> baseline_start(const SeriesModel& model) {
+  const Series& s = model.series();
+  std::vector<double> theta(model.size(), 0.0);
+  std::vector<double> sum_lnE(s.specimens.size(), 0.0);
+  std::vector<int> count(s.specimens.size(), 0);
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    const TestInfo& t = s.tests[j];
+    const auto& r = t.recording;
+    std::size_t end = t.analysed;
+    for (const auto& g : t.segments)
+      if (g.kind == "loading") { end = g.end; break; }
+    double fmax = 0;
+    for (std::size_t i = 0; i < end; ++i) fmax = std::max(fmax, r.force_N[i]);
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < end; ++i)
+      if (r.force_N[i] > 0.3 * fmax && r.force_N[i] < 0.9 * fmax) {
+        x.push_back(r.displacement_m[i]);
+        y.push_back(r.force_N[i]);
+      }
+    if (x.size() < 3) {
+      x.assign(r.displacement_m.begin(), r.displacement_m.begin() + end);
+      y.assign(r.force_N.begin(), r.force_N.begin() + end);
+    }
+    LineFit f = fit_line(x, y);
+    if (!(f.slope > 0)) f.slope = fmax / std::max(1e-9, r.displacement_m[end - 1] - r.displacement_m[0]);
+    const double I = s.specimens[t.specimen].section.second_moment();
+    sum_lnE[t.specimen] += std::log(modulus_eq6(f.slope, t.span_m, I) / 1e9);
+    ++count[t.specimen];
+    theta[model.offset_param(j)] = 1e3 * (-f.intercept / f.slope);
+  }
+  for (std::size_t i = 0; i < s.specimens.size(); ++i)
+    theta[model.specimen_param(i)] = count[i] ? sum_lnE[i] / count[i] : 0.0;
+  return theta;
+}
+
+namespace {
+
+struct Problem {
+  const SeriesModel* model;
+  std::vector<std::size_t> row0;  // first residual row of each test
+  std::size_t rows = 0;
+  // Cache of the last prediction (GSL asks for f and then J at the same point).
+  std::vector<double> cached_theta;
+  std::vector<std::vector<double>> cached;
+};
+
+std::vector<double> to_vec(const gsl_vector* x) {
+  std::vector<double> v(x->size);
+  for (std::size_t i = 0; i < x->size; ++i) v[i] = gsl_vector_get(x, i);
+  return v;
+}
+
+const std::vector<std::vector<double>>& predict_cached(Problem& p, const std::vector<double>& th) {
+  if (th != p.cached_theta) {
+    p.cached = p.model->predict(th);
+    p.cached_theta = th;
+  }
+  return p.cached;
+}
+
+int residual_f(const gsl_vector* x, void* data, gsl_vector* f) {
+  Problem& p = *static_cast<Problem*>(data);
+  const auto th = to_vec(x);
+  const auto& pred = predict_cached(p, th);
+  const Series& s = p.model->series();
+  for (std::size_t j = 0; j < s.tests.size(); ++j)
+    for (std::size_t i = 0; i < s.tests[j].analysed; ++i) {
+      const double v = pred[j][i] - s.tests[j].recording.force_N[i];
+      if (!std::isfinite(v)) return GSL_EDOM;
+      gsl_vector_set(f, p.row0[j] + i, v);
+    }
+  return GSL_SUCCESS;
+}
+
+// Forward-difference Jacobian that uses the structure of the problem: a specimen's modulus and a
+// test's zero offset only change that specimen's tests, so only those are re-simulated (GSL's own
+// finite differences would re-simulate the whole series for every parameter).
+int residual_df(const gsl_vector* x, void* data, gsl_matrix* J) {
+  Problem& p = *static_cast<Problem*>(data);
+  const auto th = to_vec(x);
+  const auto base = predict_cached(p, th);
+  const Series& s = p.model->series();
+  gsl_matrix_set_zero(J);
+  std::vector<std::vector<double>> pert(s.tests.size());
+  for (std::size_t k = 0; k < th.size(); ++k) {
+    auto t2 = th;
+    const double h = 1e-6 * std::max(1.0, std::abs(th[k]));
+    t2[k] += h;
+    const std::size_t sp = p.model->specimen_of_param(k);
+    const std::size_t ns = s.specimens.size();
+    std::vector<std::size_t> tests;
+    if (k >= ns && k < ns + s.tests.size() && !p.model->history_across_tests()) {
+      // A zero offset only changes its own test when no state passes between tests.
+      const std::size_t j = k - ns;
+      State st;
+      pert[j] = p.model->predict_test(t2, j, st);
+      tests = {j};
+    } else if (sp == static_cast<std::size_t>(-1)) {
+      pert = p.model->predict(t2);
+      for (std::size_t j = 0; j < s.tests.size(); ++j) tests.push_back(j);
+    } else {
+      p.model->predict_specimen(t2, sp, pert);
+      tests = s.tests_of_specimen[sp];
+    }
+    for (std::size_t j : tests)
+      for (std::size_t i = 0; i < s.tests[j].analysed; ++i) {
+        const double d = (pert[j][i] - base[j][i]) / h;
+        if (!std::isfinite(d)) return GSL_EDOM;
+        gsl_matrix_set(J, p.row0[j] + i, k, d);
+      }
+  }
+  return GSL_SUCCESS;
+}
+
+void fill_statistics(const SeriesModel& model, FitResult& r) {
+  const Series& s = model.series();
+  r.prediction = model.predict(r.theta);
+  r.residual.assign(s.tests.size(), {});
+  r.noise.clear();
+  r.rss = 0;
+  r.loglik = 0;
+  r.n_points = 0;
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    auto& res = r.residual[j];
+    res.resize(s.tests[j].analysed);
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      res[i] = s.tests[j].recording.force_N[i] - r.prediction[j][i];
+      r.rss += res[i] * res[i];
+    }
+    r.noise.push_back(fit_ar1(res));
+    r.loglik += r.noise.back().loglik;
+    r.n_points += res.size();
+  }
+  r.n_params = model.size();
+  r.rmse = std::sqrt(r.rss / static_cast<double>(r.n_points));
+  // BIC counts the model's parameters and the two noise parameters (rho, sigma) of every test.
+  const double k = static_cast<double>(r.n_params + 2 * s.tests.size());
+  r.bic = -2.0 * r.loglik + k * std::log(static_cast<double>(r.n_points));
+}
+
+}  // namespace
+
+FitResult evaluate_model(const SeriesModel& model, const std::vector<double>& theta) {
+  FitResult r;
+  r.mechanisms = model.mechanisms();
+  r.theta = theta;
+  fill_statistics(model, r);
+  r.converged = true;
+  r.status = "evaluated";
+  return r;
+}
+
+FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
+                    const FitOptions& options) {
+  const Series& s = model.series();
+  Problem prob;
+  prob.model = &model;
+  for (const auto& t : s.tests) {
+    prob.row0.push_back(prob.rows);
+    prob.rows += t.analysed;
+  }
+  const std::size_t np = model.size();
+
+  gsl_multifit_nlinear_fdf fdf;
+  fdf.f = residual_f;
+  fdf.df = residual_df;
+  fdf.fvv = nullptr;
+  fdf.n = prob.rows;
+  fdf.p = np;
+  fdf.params = &prob;
+  gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
+  par.trs = gsl_multifit_nlinear_trs_lm;
+  par.solver = gsl_multifit_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
+  gsl_multifit_nlinear_workspace* w =
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, prob.rows, np);
+  gsl_vector* x0 = gsl_vector_alloc(np);
+  for (std::size_t k = 0; k < np; ++k) gsl_vector_set(x0, k, start[k]);
+
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  FitResult r;
+  r.mechanisms = model.mechanisms();
+  int status = gsl_multifit_nlinear_init(x0, &fdf, w);
+  int info = 0;
+  if (status == GSL_SUCCESS)
+    status = gsl_multifit_nlinear_driver(static_cast<std::size_t>(options.max_iterations), 1e-7,
+                                         1e-8, 1e-10, nullptr, nullptr, &info, w);
+  r.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
+  r.converged = status == GSL_SUCCESS;
+  r.status = status == GSL_SUCCESS ? "converged" : gsl_strerror(status);
+  const gsl_vector* xb = gsl_multifit_nlinear_position(w);
+  r.theta = to_vec(xb);
+  bool finite = true;
+  for (double v : r.theta) finite = finite && std::isfinite(v);
+  if (!finite) {
+    r.theta = start;
+    r.converged = false;
+    r.status = "diverged (non-finite parameters); kept the start";
+  }
+  fill_statistics(model, r);
+
+  // Covariance: (J^T J)^-1 s^2, inflated by the AR(1) factor (1+rho)/(1-rho) (median over tests):
+  // the curves are densely sampled, so neighbouring residuals are not independent.
+  gsl_matrix* J = gsl_multifit_nlinear_jac(w);
+  gsl_matrix* cov = gsl_matrix_alloc(np, np);
+  if (gsl_multifit_nlinear_covar(J, 1e-10, cov) == GSL_SUCCESS) {
+    std::vector<double> infl;
+    for (const auto& a : r.noise) infl.push_back(a.inflation());
+    std::nth_element(infl.begin(), infl.begin() + infl.size() / 2, infl.end());
+    const double s2 = r.rss / std::max(1.0, static_cast<double>(r.n_points - np)) *
+                      infl[infl.size() / 2];
+    r.covariance.resize(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+    for (std::size_t a = 0; a < np; ++a)
+      for (std::size_t b = 0; b < np; ++b)
+        r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
+            gsl_matrix_get(cov, a, b) * s2;
+  }
+  gsl_matrix_free(cov);
+  gsl_set_error_handler(old);
+  gsl_vector_free(x0);
+  gsl_multifit_nlinear_free(w);
+  return r;
+}
+
+}  // namespace straw::diagnosis

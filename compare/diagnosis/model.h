@@ -1,0 +1,156 @@
+// The response of a series to its crosshead histories: the baseline (the beam simulation the user
+// calibrated, fitted per specimen, with a zero offset per test) and the catalogue of mechanisms
+// that extend it.  Each mechanism is one class behind one interface, chosen by its id (LAMMPS
+// style); it owns its parameters and enters the response through a few hooks:
+//
+//   crosshead u --(contact: zero offset u0, seating toe)--> x
+//   x = delta + sum_m series_displacement_m(F)            (load train, local indentation)
+//   F = k(E, G) delta prod_m factor_m(delta, state) + sum_m extra_force_m(state)
+//       k from the beam simulation (Euler-Bernoulli, Eq. 6; Timoshenko when shear is on)
+//       factors: large deflection, support friction, damage; extra force: viscoelastic branch
+//
+// Equations are cited where they are coded (model.cpp).  SI units throughout.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "series.h"
+
+namespace straw::diagnosis {
+
+enum class Transform { identity, log };
+
+struct ParameterSpec {
+  std::string name;           // with its display unit: "E_over_G", "compliance_mm_per_N"
+  Transform transform;        // how the fit stores it (log: positive by construction)
+  double display_scale = 1;   // SI value x display_scale = shown value
+  // Identity parameters are stored as SI value x internal_scale (of order one for the fit); the
+  // baseline is their value 0, an interior point, so the likelihood-ratio test is regular.
+  // must_be_positive: a fitted value <= 0 is unphysical and the mechanism is not named.
+  double internal_scale = 1;
+  bool must_be_positive = false;
+};
+
+/// What a mechanism needs to know about one test (computed per evaluation).
+struct TestContext {
+  double span = 0, depth = 0, area = 0, second_moment = 0;
+  double E = 0;             // the specimen's modulus in this evaluation
+  double k = 0;             // beam stiffness (N/m) from the beam simulation
+  double slip_length = 0;   // displacement over which friction reverses (m)
+};
+
+/// State carried along a recording (damage also across a specimen's tests, in run order).
+struct State {
+  double delta = 0;          // beam deflection at the previous sample
+  double max_strain = 0;     // damage: largest surface strain reached so far
+  double slip = 1;           // friction: sliding direction, +1 loading, -1 unloading
+  double branch_force = 0;   // viscoelasticity: force in the Maxwell branch (N)
+};
+
+/// Surface strain at midspan of a simply supported beam under a central load (Euler-Bernoulli):
+/// eps = 6 D delta / L^2 (from sigma = M c / I with M = F L / 4 and delta = F L^3 / 48 E I).
+double midspan_surface_strain(double delta, double depth, double span);
+
+struct Identifiability {
+  bool testable = true;   // false: the series cannot show this mechanism at all
+  std::string statement;  // what can / cannot be separated, and which extra test would help
+};
+
+class Mechanism {
+ public:
+  virtual ~Mechanism() = default;
+  virtual std::string id() const = 0;
+  virtual std::vector<ParameterSpec> parameters() const = 0;
+  virtual std::string left_out() const = 0;    // the physics, in words
+  virtual std::string signature() const = 0;   // what in the data shows it
+  /// Starting values (internal, i.e. after the transform) for the fit.
+  virtual std::vector<std::vector<double>> starts(const Series& s) const = 0;
+  virtual Identifiability identifiability(const Series& s) const = 0;
+
+  // Hooks; p = physical (SI) parameter values.
+  virtual bool maps_contact() const { return false; }
+  virtual double contact(double x, const double* /*p*/) const { return x > 0 ? x : 0.0; }
+  virtual bool in_series() const { return false; }
+  virtual double series_displacement(double /*F*/, const TestContext&, const double* /*p*/) const {
+    return 0;
+  }
+  virtual double shear_modulus(double /*E*/, const double* /*p*/) const { return 0; }  // 0: none
+  virtual double factor(double /*delta*/, const State&, const TestContext&, const double*) const {
+    return 1;
+  }
+  virtual double extra_force(const State&) const { return 0; }
+  /// Advance this mechanism's part of the state to deflection `delta` after `dt` seconds.
+  virtual void advance(State&, double /*delta*/, double /*dt*/, const TestContext&,
+                       const double* /*p*/) const {}
+  /// State at the start of a specimen's next test (damage persists, the rest resets).
+  virtual bool persists_between_tests() const { return false; }
+};
+
+/// The catalogue, in a fixed order.
+const std::vector<std::string>& mechanism_ids();
+std::unique_ptr<Mechanism> make_mechanism(const std::string& id);
+
+/// The simulation the user calibrated, as the diagnosis uses it: the linear compliance of a beam.
+/// The closed-form beam (Euler-Bernoulli, Timoshenko with Cowper when G is given) is what exists
+/// now; the FE tube (fem_reference, low G_LT) and the DEM straw can be put behind this interface.
+class BeamSimulation {
+ public:
+  virtual ~BeamSimulation() = default;
+  virtual std::string name() const = 0;
+  /// Midspan deflection per unit central load (m/N); G = 0: rigid in shear.
+  virtual double compliance(double span, const Section& s, double E, double G) const = 0;
+};
+class ClosedFormBeam : public BeamSimulation {
+ public:
+  std::string name() const override { return "closed-form beam (Euler-Bernoulli / Timoshenko-Cowper)"; }
+  double compliance(double span, const Section& s, double E, double G) const override;
+};
+
+/// Parameter layout of a series model: [ln E_i/GPa per specimen] [u0_j/mm per test] [mechanisms].
+class SeriesModel {
+ public:
+  SeriesModel(const Series& series, std::shared_ptr<const BeamSimulation> beam,
+              std::vector<std::string> mechanism_ids);
+  std::size_t size() const { return names_.size(); }
+  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<std::string>& mechanisms() const { return ids_; }
+  std::size_t mechanism_offset(std::size_t m) const { return offsets_[m]; }
+  const Mechanism& mechanism(std::size_t m) const { return *mech_[m]; }
+  std::size_t specimen_param(std::size_t i) const { return i; }
+  std::size_t offset_param(std::size_t j) const { return series_.specimens.size() + j; }
+  /// Which specimen a parameter touches (or npos for shared parameters).
+  std::size_t specimen_of_param(std::size_t p) const;
+
+  /// Predicted force for every analysed sample of one specimen's tests.
+  void predict_specimen(const std::vector<double>& theta, std::size_t specimen,
+                        std::vector<std::vector<double>>& force_per_test) const;
+  std::vector<std::vector<double>> predict(const std::vector<double>& theta) const;
+  /// Predicted force for a crosshead history of test j (the generator uses this), n samples.
+  std::vector<double> predict_test(const std::vector<double>& theta, std::size_t j,
+                                   State& state) const;
+
+  /// Physical parameters of mechanism m (SI) from theta.
+  std::vector<double> physical(const std::vector<double>& theta, std::size_t m) const;
+  double modulus(const std::vector<double>& theta, std::size_t specimen) const;
+
+  const Series& series() const { return series_; }
+  /// True when a mechanism carries state from one test of a specimen to the next (damage).
+  bool history_across_tests() const;
+  const BeamSimulation& beam() const { return *beam_; }
+
+ private:
+  const Series& series_;
+  std::shared_ptr<const BeamSimulation> beam_;
+  std::vector<std::string> ids_;
+  std::vector<std::unique_ptr<Mechanism>> mech_;
+  std::vector<std::size_t> offsets_;
+  std::vector<std::string> names_;
+};
+
+/// Internal value of a physical parameter value (inverse transform).
+double to_internal(const ParameterSpec& p, double physical);
+double to_physical(const ParameterSpec& p, double internal);
+
+}  // namespace straw::diagnosis

@@ -1,0 +1,396 @@
+#include "recording.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "case_file.h"
+
+namespace straw::diagnosis {
+
+std::string format_name(Format f) {
+  switch (f) {
+    case Format::plain: return "plain";
+    case Format::bluehill: return "bluehill";
+    default: return "semicolon";
+  }
+}
+
+namespace {
+
+struct Line {
+  int number;
+  std::string text;
+};
+
+std::vector<Line> split_lines(const std::string& text) {
+  std::vector<Line> out;
+  std::size_t start = 0;
+  int n = 1;
+  // A UTF-8 byte-order mark is common in Windows exports.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) start = 3;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(start, end - start);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    out.push_back({n++, l});
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+std::string unquote(const std::string& s) {
+  std::string t = trim(s);
+  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
+  return trim(t);
+}
+
+// CSV split that honours double quotes (Bluehill quotes every number).
+std::vector<std::string> split_cells(const std::string& line, char sep) {
+  std::vector<std::string> cells;
+  std::string cur;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == sep && !quoted) {
+      cells.push_back(unquote(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  cells.push_back(unquote(cur));
+  return cells;
+}
+
+// Lower-case ASCII folding of a column name: the micro sign becomes 'u', other non-ASCII bytes
+// (umlauts in UTF-8 or latin-1) are dropped, so "Prüfzeit" in either encoding folds to "prfzeit".
+std::string fold(const std::string& s) {
+  std::string o;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB5) {
+      o += 'u';
+      ++i;
+    } else if (c == 0xB5) {
+      o += 'u';
+    } else if (c < 0x80) {
+      o += static_cast<char>(std::tolower(c));
+    }
+  }
+  return trim(o);
+}
+
+enum class Quantity { time, displacement, force, other };
+
+Quantity quantity_of(const std::string& folded_name) {
+  static const std::vector<std::string> time{"time", "zeit", "prfzeit", "pruefzeit", "testzeit",
+                                             "test time"};
+  static const std::vector<std::string> disp{"extension", "displacement", "standardweg",
+                                             "traversenweg", "weg", "crosshead", "position",
+                                             "deflection", "durchbiegung"};
+  static const std::vector<std::string> force{"load", "force", "standardkraft", "kraft"};
+  auto in = [&](const std::vector<std::string>& v) {
+    return std::find(v.begin(), v.end(), folded_name) != v.end();
+  };
+  if (in(time)) return Quantity::time;
+  if (in(disp)) return Quantity::displacement;
+  if (in(force)) return Quantity::force;
+  return Quantity::other;
+}
+
+// Scale factor of a unit to SI for a quantity, or nullopt when the unit is unknown.
+std::optional<double> unit_scale(Quantity q, const std::string& folded_unit) {
+  const std::string u = folded_unit;
+  switch (q) {
+    case Quantity::time:
+      if (u == "s" || u == "sec") return 1.0;
+      if (u == "ms") return 1e-3;
+      if (u == "min") return 60.0;
+      return std::nullopt;
+    case Quantity::displacement:
+      if (u == "mm") return 1e-3;
+      if (u == "m") return 1.0;
+      if (u == "um") return 1e-6;
+      if (u == "cm") return 1e-2;
+      return std::nullopt;
+    case Quantity::force:
+      if (u == "n") return 1.0;
+      if (u == "kn") return 1e3;
+      if (u == "mn") return 1e-3;
+      return std::nullopt;
+    default: return std::nullopt;
+  }
+}
+
+// "Standardkraft [N]", "Load (N)", "force_N" -> (name, unit); unit empty when absent.
+std::pair<std::string, std::string> name_and_unit(const std::string& cell, bool underscore_unit) {
+  const std::string c = trim(cell);
+  for (auto [open, close] : {std::pair{'[', ']'}, std::pair{'(', ')'}}) {
+    const auto a = c.find(open);
+    const auto b = c.rfind(close);
+    if (a != std::string::npos && b != std::string::npos && b > a)
+      return {trim(c.substr(0, a)), trim(c.substr(a + 1, b - a - 1))};
+  }
+  if (underscore_unit) {
+    const auto u = c.rfind('_');
+    if (u != std::string::npos) return {c.substr(0, u), c.substr(u + 1)};
+  }
+  return {c, ""};
+}
+
+std::string strip_brackets(const std::string& s) {
+  std::string t = trim(s);
+  if (t.size() >= 2 && ((t.front() == '(' && t.back() == ')') || (t.front() == '[' && t.back() == ']')))
+    t = t.substr(1, t.size() - 2);
+  return trim(t);
+}
+
+struct Column {
+  Quantity quantity;
+  std::size_t index;
+  double scale;
+  std::string name;
+};
+
+struct Layout {
+  char separator = ',';
+  bool decimal_comma = false;
+  std::size_t data_begin = 0;  // index into lines
+  std::vector<Column> columns;  // time, displacement, force (in that order)
+  std::size_t field_count = 0;
+};
+
+// Build the column layout from a names row and an optional units row.
+Layout make_layout(const std::string& file, const Line& names_line, const Line* units_line,
+                   char sep, bool underscore_unit) {
+  const auto names = split_cells(names_line.text, sep);
+  std::vector<std::string> units;
+  if (units_line) units = split_cells(units_line->text, sep);
+  Layout lay;
+  lay.separator = sep;
+  lay.field_count = names.size();
+  std::optional<Column> cols[3];
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    auto [name, unit] = name_and_unit(names[i], underscore_unit);
+    const Quantity q = quantity_of(fold(name));
+    if (q == Quantity::other) continue;  // extra columns (e.g. strain) are not needed here
+    if (units_line && i < units.size() && !strip_brackets(units[i]).empty())
+      unit = strip_brackets(units[i]);
+    const int line = units_line && !unit.empty() ? units_line->number : names_line.number;
+    if (unit.empty())
+      throw InputError(file, line, names[i], "column has no unit (expected e.g. '" + name + " (N)')");
+    const auto scale = unit_scale(q, fold(unit));
+    if (!scale) throw InputError(file, line, names[i], "unknown unit '" + unit + "'");
+    auto& slot = cols[static_cast<int>(q)];
+    if (slot)
+      throw InputError(file, names_line.number, names[i],
+                       "second column for the same quantity (first: '" + slot->name + "')");
+    slot = Column{q, i, *scale, names[i]};
+  }
+  static const char* need[3] = {"time", "displacement (crosshead extension)", "force (load)"};
+  for (int k = 0; k < 3; ++k) {
+    if (!cols[k])
+      throw InputError(file, names_line.number, "", std::string("no ") + need[k] + " column in '" +
+                                                        names_line.text + "'");
+    lay.columns.push_back(*cols[k]);
+  }
+  return lay;
+}
+
+bool parse_number(std::string s, bool decimal_comma, double& v) {
+  if (decimal_comma) std::replace(s.begin(), s.end(), ',', '.');
+  s = trim(s);
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+bool looks_numeric_row(const std::string& text, char sep, bool decimal_comma) {
+  auto cells = split_cells(text, sep);
+  double v;
+  return !cells.empty() && parse_number(cells[0], decimal_comma, v);
+}
+
+void read_rows(const std::string& file, const std::vector<Line>& lines, const Layout& lay,
+               const ReadOptions& opt, Recording& r) {
+  for (std::size_t li = lay.data_begin; li < lines.size(); ++li) {
+    const Line& line = lines[li];
+    if (trim(line.text).empty()) continue;  // blank lines carry no data
+    auto fail = [&](const std::string& field, const std::string& why) {
+      if (!opt.skip_bad_rows) throw InputError(file, line.number, field, why);
+      r.skipped.push_back({line.number, (field.empty() ? "" : field + ": ") + why});
+    };
+    const auto cells = split_cells(line.text, lay.separator);
+    if (cells.size() != lay.field_count) {
+      fail("", "expected " + std::to_string(lay.field_count) + " fields, found " +
+                   std::to_string(cells.size()));
+      continue;
+    }
+    double v[3];
+    bool ok = true;
+    for (int k = 0; k < 3 && ok; ++k) {
+      const Column& c = lay.columns[k];
+      if (!parse_number(cells[c.index], lay.decimal_comma, v[k])) {
+        fail(c.name, "not a finite number: '" + cells[c.index] + "'");
+        ok = false;
+      }
+      v[k] *= c.scale;
+    }
+    if (!ok) continue;
+    if (!r.time_s.empty() && !(v[0] > r.time_s.back())) {
+      std::ostringstream s;
+      s.precision(10);
+      s << "time not increasing (" << v[0] << " s after " << r.time_s.back() << " s)";
+      fail(lay.columns[0].name, s.str());
+      continue;
+    }
+    r.time_s.push_back(v[0]);
+    r.displacement_m.push_back(v[1]);
+    r.force_N.push_back(v[2]);
+  }
+  if (r.size() < 3) throw InputError(file, 0, "", "fewer than 3 usable data rows");
+}
+
+Recording parse_bluehill(const std::string& file, const std::vector<Line>& lines,
+                         const ReadOptions& opt) {
+  Recording r;
+  r.file = file;
+  r.format = Format::bluehill;
+  // Find the column row rather than counting header lines (its length varies between exports).
+  std::size_t names = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const auto cells = split_cells(lines[i].text, ',');
+    int found = 0;
+    for (const auto& c : cells) {
+      const Quantity q = quantity_of(fold(name_and_unit(c, false).first));
+      if (q != Quantity::other) ++found;
+    }
+    if (found >= 3) {
+      names = i;
+      break;
+    }
+    // Header block: `Key : Sub,"value",unit`.
+    if (cells.size() >= 2 && cells[0].find(':') != std::string::npos)
+      r.metadata[cells[0]] = cells[1] + (cells.size() > 2 && !cells[2].empty() ? " " + cells[2] : "");
+  }
+  if (names == lines.size())
+    throw InputError(file, 0, "", "Bluehill export without a 'Time,Extension,Load' column row");
+  const Line* units = nullptr;
+  if (names + 1 < lines.size() && !looks_numeric_row(lines[names + 1].text, ',', false))
+    units = &lines[names + 1];
+  Layout lay = make_layout(file, lines[names], units, ',', false);
+  lay.data_begin = names + (units ? 2 : 1);
+  read_rows(file, lines, lay, opt, r);
+  return r;
+}
+
+Recording parse_semicolon(const std::string& file, const std::vector<Line>& lines,
+                          const ReadOptions& opt) {
+  Recording r;
+  r.file = file;
+  r.format = Format::semicolon;
+  std::size_t names = 0;
+  while (names < lines.size() && trim(lines[names].text).empty()) ++names;
+  // testXpert may put a title block first: the names row is the first with 3 known columns.
+  for (std::size_t i = names; i < lines.size(); ++i) {
+    int found = 0;
+    for (const auto& c : split_cells(lines[i].text, ';'))
+      if (quantity_of(fold(name_and_unit(c, false).first)) != Quantity::other) ++found;
+    if (found >= 3) {
+      names = i;
+      break;
+    }
+    if (i + 1 == lines.size())
+      throw InputError(file, lines[names].number, "",
+                       "semicolon export without a row naming time, displacement and force columns");
+  }
+  const Line* units = nullptr;
+  if (names + 1 < lines.size() && !looks_numeric_row(lines[names + 1].text, ';', true))
+    units = &lines[names + 1];
+  Layout lay = make_layout(file, lines[names], units, ';', false);
+  lay.decimal_comma = true;
+  lay.data_begin = names + (units ? 2 : 1);
+  read_rows(file, lines, lay, opt, r);
+  return r;
+}
+
+Recording parse_plain(const std::string& file, const std::vector<Line>& lines,
+                      const ReadOptions& opt) {
+  Recording r;
+  r.file = file;
+  r.format = Format::plain;
+  std::size_t h = 0;
+  while (h < lines.size() && trim(lines[h].text).empty()) ++h;
+  if (h == lines.size()) throw InputError(file, 0, "", "empty file");
+  const auto cells = split_cells(lines[h].text, ',');
+  const std::vector<std::string> expected{"time_s", "displacement_mm", "force_N"};
+  if (cells != expected)
+    throw InputError(file, lines[h].number, "",
+                     "expected the header 'time_s,displacement_mm,force_N' (or a Bluehill or "
+                     "semicolon export), got '" + lines[h].text + "'");
+  Layout lay;
+  lay.separator = ',';
+  lay.field_count = 3;
+  lay.columns = {{Quantity::time, 0, 1.0, "time_s"},
+                 {Quantity::displacement, 1, 1e-3, "displacement_mm"},
+                 {Quantity::force, 2, 1.0, "force_N"}};
+  lay.data_begin = h + 1;
+  read_rows(file, lines, lay, opt, r);
+  return r;
+}
+
+}  // namespace
+
+Recording parse_recording(const std::string& text, const std::string& name,
+                          const ReadOptions& options) {
+  const auto lines = split_lines(text);
+  std::size_t first = 0;
+  while (first < lines.size() && trim(lines[first].text).empty()) ++first;
+  if (first == lines.size()) throw InputError(name, 0, "", "empty file");
+  const std::string& head = lines[first].text;
+  const bool bluehill_header = head.find(" : ") != std::string::npos;
+  bool bluehill_columns = false;
+  for (std::size_t i = first; i < std::min(lines.size(), first + 200); ++i) {
+    const auto cells = split_cells(lines[i].text, ',');
+    if (cells.size() >= 3 && fold(cells[0]) == "time" &&
+        quantity_of(fold(cells[1])) == Quantity::displacement)
+      bluehill_columns = true;
+  }
+  if (bluehill_header || bluehill_columns) return parse_bluehill(name, lines, options);
+  if (head.find(';') != std::string::npos) return parse_semicolon(name, lines, options);
+  return parse_plain(name, lines, options);
+}
+
+Recording read_recording(const std::string& path, const ReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open recording");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_recording(s.str(), path, options);
+}
+
+std::string to_plain_csv(const Recording& r) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "time_s,displacement_mm,force_N\n";
+  for (std::size_t i = 0; i < r.size(); ++i)
+    s << r.time_s[i] << "," << r.displacement_m[i] * 1e3 << "," << r.force_N[i] << "\n";
+  return s.str();
+}
+
+}  // namespace straw::diagnosis

@@ -1,0 +1,186 @@
+// The HTML report of a diagnosis, drawn from DIR/diagnosis.json and DIR/curves.csv only, so that
+// it can be rebuilt without re-running the diagnosis (`straw diagnose-report DIR`).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "case_file.h"
+#include "diagnose.h"
+#include "plot.h"
+#include "results.h"
+
+namespace straw::diagnosis {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fmt(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+std::string jnum(const nlohmann::json& v, int prec = 4) {
+  return v.is_number() ? fmt(v.get<double>(), prec) : "-";
+}
+
+}  // namespace
+
+void write_report(const std::string& out) {
+  const std::string jpath = (fs::path(out) / "diagnosis.json").string();
+  std::ifstream jf(jpath);
+  if (!jf) throw InputError(jpath, 0, "", "cannot open (run straw diagnose first)");
+  nlohmann::json j;
+  try {
+    jf >> j;
+  } catch (const std::exception& e) {
+    throw InputError(jpath, 0, "", std::string("not valid JSON: ") + e.what());
+  }
+  // curves.csv: test_index,time_s,displacement_mm,force_N,baseline_N,final_N
+  const std::string cpath = (fs::path(out) / "curves.csv").string();
+  std::ifstream cf(cpath);
+  if (!cf) throw InputError(cpath, 0, "", "cannot open");
+  const std::size_t ntests = j["tests"].size();
+  std::vector<std::vector<std::array<double, 5>>> rows(ntests);
+  std::string line;
+  int ln = 0;
+  while (std::getline(cf, line)) {
+    ++ln;
+    if (ln == 1) continue;
+    std::array<double, 6> v{};
+    std::istringstream ls(line);
+    std::string cell;
+    int k = 0;
+    while (std::getline(ls, cell, ',') && k < 6) v[k++] = std::strtod(cell.c_str(), nullptr);
+    if (k != 6) throw InputError(cpath, ln, "", "expected 6 fields");
+    const auto t = static_cast<std::size_t>(v[0]);
+    if (t >= ntests) throw InputError(cpath, ln, "test_index", "out of range");
+    rows[t].push_back({v[1], v[2], v[3], v[4], v[5]});
+  }
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Diagnosis: "
+    << html_escape(j["series"]["name"].get<std::string>()) << "</title><style>"
+    << "body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:collapse}"
+    << "td,th{border:1px solid #bbb;padding:2px 6px;font-size:13px}.plots{display:flex;flex-wrap:wrap}"
+    << ".plots div{margin:4px}</style></head><body>";
+  h << "<h1>Mismatch diagnosis: " << html_escape(j["series"]["name"].get<std::string>()) << "</h1>";
+  h << "<p>" << j["series"]["tests"] << " recordings of " << j["series"]["specimens"]
+    << " specimens (" << html_escape(j["series"]["material"].get<std::string>()) << ").</p>";
+
+  h << "<h2>Missing physics</h2>";
+  if (j["missing_physics"].empty())
+    h << "<p><b>Nothing missing</b>: the baseline explains the recordings within their noise.</p>";
+  else {
+    h << "<ul>";
+    for (const auto& m : j["missing_physics"]) h << "<li><b>" << html_escape(m.get<std::string>()) << "</b></li>";
+    h << "</ul>";
+  }
+  for (const auto& e : j["explanation"])
+    h << "<p><b>" << html_escape(e["id"].get<std::string>()) << "</b>: left out: "
+      << html_escape(e["left_out"].get<std::string>()) << ". Signature: "
+      << html_escape(e["signature"].get<std::string>()) << ".</p>";
+  if (j["structure"]["unexplained"].get<bool>())
+    h << "<p><b>unexplained</b>: structure remains in the final residuals (binned statistic "
+      << jnum(j["structure"]["statistic"]) << " &gt; " << jnum(j["structure"]["threshold"]) << " over "
+      << j["structure"]["bins"] << " bins) that no mechanism of the catalogue explains.</p>";
+
+  h << "<h2>Fit before and after</h2><table><tr><th></th><th>model</th><th>RMSE (N)</th><th>BIC</th>"
+       "<th>log L</th><th>parameters</th></tr>";
+  for (const char* k : {"fit_before", "fit_after"}) {
+    std::string mech;
+    for (const auto& m : j[k]["mechanisms"]) mech += (mech.empty() ? "" : " + ") + m.get<std::string>();
+    h << "<tr><td>" << k << "</td><td>baseline" << (mech.empty() ? "" : " + " + mech) << "</td><td>"
+      << jnum(j[k]["rmse_N"]) << "</td><td>" << jnum(j[k]["bic"], 8) << "</td><td>"
+      << jnum(j[k]["log_likelihood"], 8) << "</td><td>" << j[k]["parameters"] << "</td></tr>";
+  }
+  h << "</table><p>Simulation: " << html_escape(j["simulation"]["engine"].get<std::string>()) << ". "
+    << html_escape(j["simulation"]["note"].get<std::string>()) << ".</p>";
+
+  h << "<h2>Parameters (uncertainty: 1 sd, inflated for autocorrelated residuals)</h2><table>"
+       "<tr><th>mechanism</th><th>parameter</th><th>value</th><th>sd</th></tr>";
+  for (const auto& [mid, ps] : j["parameters"]["mechanisms"].items())
+    for (const auto& [pn, pv] : ps.items())
+      h << "<tr><td>" << html_escape(mid) << "</td><td>" << html_escape(pn) << "</td><td>"
+        << jnum(pv["value"]) << "</td><td>" << jnum(pv["sd"], 2) << "</td></tr>";
+  h << "</table><table><tr><th>specimen</th><th>E (GPa), final</th><th>sd</th><th>E (GPa), baseline</th></tr>";
+  for (const auto& e : j["parameters"]["modulus"])
+    h << "<tr><td>" << html_escape(e["specimen"].get<std::string>()) << "</td><td>" << jnum(e["E_GPa"])
+      << "</td><td>" << jnum(e["sd_GPa"], 2) << "</td><td>" << jnum(e["E_baseline_GPa"]) << "</td></tr>";
+  h << "</table>";
+
+  h << "<h2>Where the baseline fails</h2>";
+  if (j["mismatch"].empty()) h << "<p>No bin of the baseline residual is outside the noise.</p>";
+  else {
+    h << "<table><tr><th>test</th><th>segment</th><th>from (mm)</th><th>to (mm)</th><th>description</th></tr>";
+    for (const auto& m : j["mismatch"])
+      h << "<tr><td>" << html_escape(m["test"].get<std::string>()) << "</td><td>"
+        << html_escape(m["segment"].get<std::string>()) << "</td><td>" << jnum(m["from_mm"]) << "</td><td>"
+        << jnum(m["to_mm"]) << "</td><td>" << html_escape(m["description"].get<std::string>()) << "</td></tr>";
+    h << "</table>";
+  }
+
+  h << "<h2>Mechanisms tested</h2><table><tr><th>step</th><th>mechanism</th><th>LR</th><th>threshold</th>"
+       "<th>p</th><th>&Delta;BIC</th><th>RMSE (N)</th><th>named</th><th>note</th></tr>";
+  for (const auto& c : j["candidates"])
+    h << "<tr><td>" << c["step"] << "</td><td>" << html_escape(c["id"].get<std::string>()) << "</td><td>"
+      << jnum(c["lr"]) << "</td><td>" << jnum(c["threshold"]) << "</td><td>" << jnum(c["p_value"], 2)
+      << "</td><td>" << jnum(c["delta_bic"]) << "</td><td>" << jnum(c["rmse_N"]) << "</td><td>"
+      << (c["significant"].get<bool>() ? "yes" : "") << "</td><td>" << html_escape(c["note"].get<std::string>())
+      << "</td></tr>";
+  h << "</table><h2>Identifiability</h2><ul>";
+  for (const auto& [id, st] : j["identifiability"].items())
+    h << "<li><b>" << html_escape(id) << "</b>: " << html_escape(st.get<std::string>()) << "</li>";
+  h << "</ul><h2>Input</h2><p>Skipped rows: " << j["skipped_rows"]["count"] << ".</p><ul>";
+  for (const auto& r : j["skipped_rows"]["rows"])
+    h << "<li>" << html_escape(r["file"].get<std::string>()) << ":" << r["line"] << ": "
+      << html_escape(r["reason"].get<std::string>()) << "</li>";
+  for (const auto& e : j["excluded"])
+    h << "<li>" << html_escape(e["test"].get<std::string>()) << ": " << html_escape(e["note"].get<std::string>()) << "</li>";
+  h << "</ul>";
+
+  h << "<h2>Curves and residuals</h2><div class=\"plots\">";
+  for (std::size_t t = 0; t < ntests; ++t) {
+    const auto& r = rows[t];
+    const std::size_t step = std::max<std::size_t>(1, r.size() / 400);
+    Plot fd, res;
+    const std::string id = j["tests"][t]["id"].get<std::string>();
+    fd.title = id + " (span " + jnum(j["tests"][t]["span_mm"]) + " mm, " +
+               j["tests"][t]["protocol"].get<std::string>() + ")";
+    fd.x_label = "crosshead displacement (mm)";
+    fd.y_label = "force (N)";
+    fd.width_px = 440;
+    fd.height_px = 320;
+    res = fd;
+    res.title = id + ": residual (measured - model)";
+    res.y_label = "residual (N)";
+    PlotSeries meas, base, fin, rb, rf;
+    meas.label = "measured";
+    meas.style = "points";
+    base.label = rb.label = "baseline";
+    fin.label = rf.label = "final";
+    for (std::size_t i = 0; i < r.size(); i += step) {
+      meas.x.push_back(r[i][1]);
+      meas.y.push_back(r[i][2]);
+      base.x.push_back(r[i][1]);
+      base.y.push_back(r[i][3]);
+      fin.x.push_back(r[i][1]);
+      fin.y.push_back(r[i][4]);
+      rb.x.push_back(r[i][1]);
+      rb.y.push_back(r[i][2] - r[i][3]);
+      rf.x.push_back(r[i][1]);
+      rf.y.push_back(r[i][2] - r[i][4]);
+    }
+    fd.series = {meas, base, fin};
+    res.series = {rb, rf};
+    h << "<div>" << render_svg(fd) << "</div><div>" << render_svg(res) << "</div>";
+  }
+  h << "</div></body></html>\n";
+  write_file_atomic((fs::path(out) / "report.html").string(), h.str());
+}
+
+}  // namespace straw::diagnosis

@@ -1,0 +1,221 @@
+#include "series.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <set>
+
+#include "bending_test.h"
+#include "case_file.h"
+#include "fem_reference/beam/beam_theory.h"
+
+namespace straw::diagnosis {
+
+namespace fs = std::filesystem;
+
+double Section::second_moment() const {
+  if (hollow() || width_m == depth_m) return annulus_second_moment(depth_m, hollow() ? wall_m : depth_m / 2);
+  return std::numbers::pi / 64.0 * width_m * depth_m * depth_m * depth_m;  // solid ellipse
+}
+
+double Section::area() const {
+  if (hollow() || width_m == depth_m)
+    return beam::TubeSection{depth_m, hollow() ? wall_m : depth_m / 2}.area();
+  return std::numbers::pi / 4.0 * width_m * depth_m;
+}
+
+double Section::shear_coefficient(double nu) const {
+  return beam::cowper_shear_coefficient(beam::TubeSection{depth_m, hollow() ? wall_m : depth_m / 2}, nu);
+}
+
+std::string Segment::label() const {
+  if (kind == "hold") return cycle > 1 ? "cycle " + std::to_string(cycle) + " hold" : "hold";
+  return cycle > 1 ? "cycle " + std::to_string(cycle) + " " + kind : kind;
+}
+
+std::size_t Series::skipped_rows() const {
+  std::size_t n = 0;
+  for (const auto& t : tests) n += t.recording.skipped.size();
+  return n;
+}
+
+std::vector<Segment> detect_segments(const std::vector<double>& t, const std::vector<double>& u,
+                                     std::size_t n) {
+  std::vector<Segment> out;
+  if (n < 2) return out;
+  // Direction of motion from a smoothed velocity; "hold" when the crosshead moves at less than
+  // 2 % of its typical speed (quantised position readings jitter around zero velocity).
+  std::vector<double> v(n, 0.0);
+  const std::size_t w = 2;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= w ? i - w : 0, b = std::min(n - 1, i + w);
+    v[i] = (u[b] - u[a]) / std::max(1e-12, t[b] - t[a]);
+  }
+  std::vector<double> av(v.size());
+  for (std::size_t i = 0; i < n; ++i) av[i] = std::abs(v[i]);
+  std::vector<double> sorted = av;
+  std::sort(sorted.begin(), sorted.end());
+  const double typical = sorted[static_cast<std::size_t>(0.75 * (n - 1))];
+  std::vector<int> dir(n);
+  for (std::size_t i = 0; i < n; ++i)
+    dir[i] = av[i] < 0.02 * typical ? 0 : (v[i] > 0 ? 1 : -1);
+  // Runs, with runs shorter than 3 samples merged into their predecessor.
+  struct Run { int dir; std::size_t b, e; };
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (runs.empty() || runs.back().dir != dir[i]) runs.push_back({dir[i], i, i + 1});
+    else runs.back().e = i + 1;
+  }
+  std::vector<Run> merged;
+  for (const auto& r : runs) {
+    if (!merged.empty() && (r.e - r.b < 3 || merged.back().dir == r.dir)) merged.back().e = r.e;
+    else merged.push_back(r);
+  }
+  int cycle = 1;
+  bool seen_unload = false, seen_load = false;
+  for (const auto& r : merged) {
+    Segment s;
+    s.begin = r.b;
+    s.end = r.e;
+    if (r.dir > 0) {
+      if (seen_unload) ++cycle, seen_unload = false;
+      s.kind = seen_load && cycle > 1 ? "reloading" : "loading";
+      seen_load = true;
+    } else if (r.dir < 0) {
+      s.kind = "unloading";
+      seen_unload = true;
+    } else {
+      s.kind = "hold";
+    }
+    s.cycle = cycle;
+    out.push_back(s);
+  }
+  return out;
+}
+
+namespace {
+
+fs::path repository_root(const fs::path& start) {
+  for (fs::path p = fs::absolute(start); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p / ".git")) return p;
+    if (p == p.parent_path()) break;
+  }
+  return {};
+}
+
+}  // namespace
+
+Series read_series(const std::string& dir, const SeriesOptions& options) {
+  const fs::path folder(dir);
+  const std::string path = (folder / "series.toml").string();
+  auto cf = CaseFile::load(path);
+  cf->check_top_level({"series", "analysis", "specimen", "test"});
+  const Table root = cf->root();
+  Series s;
+  s.dir = dir;
+
+  const Table st = root.table("series");
+  s.name = st.string("name");
+  s.material = st.string_or("material", "");
+  s.note = st.string_or("note", "");
+  fs::path data = folder;
+  if (st.has("data_dir")) {
+    const std::string rel = st.choice_or("data_dir_relative_to", {"series", "repository"}, "series");
+    const std::string d = st.string("data_dir");
+    if (rel == "repository") {
+      const fs::path repo = repository_root(folder);
+      if (repo.empty())
+        st.fail("data_dir_relative_to", "no repository (.git) above " + folder.string());
+      data = repo / d;
+      // CI keeps shared/ beside the clone; a worktree elsewhere can point STRAW_SHARED_DIR at it.
+      const char* shared = std::getenv("STRAW_SHARED_DIR");
+      if (!fs::exists(data) && shared && d.rfind("../shared/", 0) == 0)
+        data = fs::path(shared) / d.substr(std::string("../shared/").size());
+    } else {
+      data = folder / d;
+    }
+  } else {
+    st.string_or("data_dir_relative_to", "");
+  }
+  if (!options.data_dir.empty()) data = options.data_dir;
+  st.finish();
+
+  bool skip = options.skip_bad_rows, after_peak = true;
+  if (auto a = root.optional_table("analysis")) {
+    skip = a->boolean_or("skip_bad_rows", false) || skip;
+    after_peak = a->boolean_or("exclude_after_peak", true);
+    a->finish();
+  }
+
+  std::set<std::string> ids;
+  for (const Table& t : root.array_of_tables("specimen")) {
+    SpecimenInfo sp;
+    sp.id = t.string("id");
+    sp.line = t.line_of("id");
+    if (!ids.insert(sp.id).second) t.fail("id", "duplicate specimen id '" + sp.id + "'");
+    sp.section.depth_m = 1e-3 * t.number("outer_diameter_mm", positive);
+    sp.section.wall_m = 1e-3 * t.number_or("wall_thickness_mm", 0.0, non_negative);
+    if (2 * sp.section.wall_m >= sp.section.depth_m) {
+      if (2 * sp.section.wall_m > sp.section.depth_m)
+        t.fail("wall_thickness_mm", "twice the wall thickness exceeds the outer diameter");
+      sp.section.wall_m = 0;  // a wall of half the diameter is a solid rod
+    }
+    sp.section.width_m = 1e-3 * t.number_or("width_mm", sp.section.depth_m * 1e3, positive);
+    if (sp.section.hollow() && t.has("width_mm"))
+      t.fail("width_mm", "an elliptical section is supported for solid specimens only");
+    sp.length_m = 1e-3 * t.number("length_mm", positive);
+    t.finish();
+    s.specimens.push_back(sp);
+  }
+  if (s.specimens.empty()) root.fail("specimen", "no [[specimen]] in the series");
+  s.tests_of_specimen.resize(s.specimens.size());
+
+  std::set<std::string> test_ids;
+  const ReadOptions ro{skip};
+  for (const Table& t : root.array_of_tables("test")) {
+    TestInfo ti;
+    ti.line = t.line_of("file");
+    const std::string sid = t.string("specimen");
+    auto it = std::find_if(s.specimens.begin(), s.specimens.end(),
+                           [&](const SpecimenInfo& p) { return p.id == sid; });
+    if (it == s.specimens.end()) t.fail("specimen", "no [[specimen]] with id '" + sid + "'");
+    ti.specimen = static_cast<std::size_t>(it - s.specimens.begin());
+    const std::string file = t.string("file");
+    ti.id = t.string_or("id", fs::path(file).stem().string());
+    if (!test_ids.insert(ti.id).second) t.fail("id", "duplicate test id '" + ti.id + "'");
+    ti.span_m = 1e-3 * t.number("span_mm", positive);
+    if (ti.span_m >= it->length_m) t.fail("span_mm", "the span must be shorter than the specimen");
+    ti.indenter_diameter_m = 1e-3 * t.number("indenter_diameter_mm", non_negative);
+    ti.speed_m_per_s = 1e-3 / 60.0 * t.number("crosshead_speed_mm_per_min", positive);
+    ti.protocol = t.string("protocol");
+    t.finish();
+    ti.file = (data / file).string();
+    if (!fs::exists(ti.file)) t.fail("file", "recording not found: " + ti.file);
+    ti.recording = read_recording(ti.file, ro);
+    const auto& r = ti.recording;
+    ti.analysed = r.size();
+    if (after_peak) {
+      const bool monotone = std::is_sorted(r.displacement_m.begin(), r.displacement_m.end());
+      const auto peak = std::max_element(r.force_N.begin(), r.force_N.end()) - r.force_N.begin();
+      if (monotone && static_cast<std::size_t>(peak) + 1 < r.size()) {
+        ti.analysed = static_cast<std::size_t>(peak) + 1;
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "%zu samples after the force maximum (%.4g N at %.4g mm) excluded: "
+                      "post-peak failure is outside the catalogue",
+                      r.size() - ti.analysed, r.force_N[peak], 1e3 * r.displacement_m[peak]);
+        ti.excluded_note = buf;
+      }
+    }
+    if (ti.analysed < 10) t.fail("file", "fewer than 10 samples to analyse in " + ti.file);
+    ti.segments = detect_segments(r.time_s, r.displacement_m, ti.analysed);
+    s.tests_of_specimen[ti.specimen].push_back(s.tests.size());
+    s.tests.push_back(std::move(ti));
+  }
+  if (s.tests.empty()) root.fail("test", "no [[test]] in the series");
+  return s;
+}
+
+}  // namespace straw::diagnosis

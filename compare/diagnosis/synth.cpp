@@ -1,0 +1,252 @@
+#include "synth.h"
+
+#include <cmath>
+#include <filesystem>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <memory>
+#include <sstream>
+
+#include "model.h"
+#include "results.h"
+
+namespace straw::diagnosis {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Rng {
+  explicit Rng(unsigned long seed) : r(gsl_rng_alloc(gsl_rng_mt19937)) { gsl_rng_set(r, seed); }
+  ~Rng() { gsl_rng_free(r); }
+  Rng(const Rng&) = delete;
+  Rng& operator=(const Rng&) = delete;
+  double uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
+  double normal(double sd) { return gsl_ran_gaussian(r, sd); }
+  gsl_rng* r;
+};
+
+struct Waypoint {
+  double target_m;       // crosshead position to move to
+  double hold_s = 0;     // > 0: hold instead of moving
+};
+
+// Crosshead history: piecewise-linear moves at `speed` and holds, sampled at `rate`.
+void sample_history(const std::vector<Waypoint>& path, double speed, double rate, Recording& r) {
+  std::vector<double> tk{0.0}, uk{0.0};
+  for (const auto& w : path) {
+    const double du = w.hold_s > 0 ? 0.0 : w.target_m - uk.back();
+    const double dt = w.hold_s > 0 ? w.hold_s : std::abs(du) / speed;
+    tk.push_back(tk.back() + dt);
+    uk.push_back(uk.back() + du);
+  }
+  const double dt = 1.0 / rate;
+  std::size_t k = 0;
+  for (double t = 0; t <= tk.back() + 1e-12; t += dt) {
+    while (k + 2 < tk.size() && t > tk[k + 1]) ++k;
+    const double a = tk[k + 1] > tk[k] ? (t - tk[k]) / (tk[k + 1] - tk[k]) : 1.0;
+    const double u = uk[k] + std::clamp(a, 0.0, 1.0) * (uk[k + 1] - uk[k]);
+    r.time_s.push_back(t);
+    r.displacement_m.push_back(std::round(u / 1e-7) * 1e-7);  // 0.1 um encoder resolution
+  }
+}
+
+}  // namespace
+
+SynthSeries synthesize(const SynthOptions& o) {
+  const bool null = o.mechanism == "null";
+  if (!null) make_mechanism(o.mechanism);  // validates the id
+  Rng rng(o.seed);
+  const double m = o.magnitude >= 0 ? std::min(1.0, o.magnitude) : rng.uniform(0, 1);
+  const double eps_max = 0.015;
+  const double length = 81e-3;
+
+  Series truth_series;  // true geometry: what the forces are made with
+  truth_series.name = "synthetic";
+  std::vector<double> E_true;
+  const double sd_ln = std::sqrt(std::log(1 + 0.3 * 0.3));
+  for (int i = 0; i < o.specimens; ++i) {
+    SpecimenInfo sp;
+    sp.id = "S" + std::to_string(i + 1);
+    sp.section.depth_m = 4.34e-3 * (1 + 0.08 * rng.normal(1.0));
+    sp.section.width_m = sp.section.depth_m;
+    sp.section.wall_m = 0.42e-3 * (1 + 0.10 * rng.normal(1.0));
+    sp.length_m = length;
+    truth_series.specimens.push_back(sp);
+    E_true.push_back(2e9 * std::exp(std::log(1.0) - 0.5 * sd_ln * sd_ln + sd_ln * rng.normal(1.0)));
+  }
+  truth_series.tests_of_specimen.resize(o.specimens);
+  struct Plan { double span, speed_mm_min, strain; std::string protocol; };
+  const std::vector<Plan> plans{{30e-3, 2, 0.5, "load-unload"},
+                                {50e-3, 20, 0.75, "load-hold-unload"},
+                                {70e-3, 10, 1.0, "cycles"}};
+  for (int i = 0; i < o.specimens; ++i) {
+    const auto& sp = truth_series.specimens[i];
+    for (const auto& pl : plans) {
+      TestInfo t;
+      t.specimen = static_cast<std::size_t>(i);
+      t.span_m = pl.span;
+      t.indenter_diameter_m = 8e-3;
+      t.speed_m_per_s = pl.speed_mm_min * 1e-3 / 60;
+      t.protocol = pl.protocol;
+      t.id = sp.id + "_L" + std::to_string(static_cast<int>(std::lround(pl.span * 1e3)));
+      t.file = t.id + ".csv";
+      const double peak = pl.strain * eps_max * pl.span * pl.span / (6 * sp.section.depth_m);
+      std::vector<Waypoint> path;
+      if (pl.protocol == "load-unload") path = {{peak}, {0.05 * peak}};
+      if (pl.protocol == "load-hold-unload") path = {{peak}, {peak, 30.0}, {0.05 * peak}};
+      if (pl.protocol == "cycles") path = {{0.5 * peak}, {0.05 * peak}, {peak}, {0.05 * peak}};
+      sample_history(path, t.speed_m_per_s, o.sample_rate_hz, t.recording);
+      t.recording.force_N.assign(t.recording.size(), 0.0);
+      t.analysed = t.recording.size();
+      t.segments = detect_segments(t.recording.time_s, t.recording.displacement_m, t.analysed);
+      truth_series.tests_of_specimen[i].push_back(truth_series.tests.size());
+      truth_series.tests.push_back(std::move(t));
+    }
+  }
+
+  // The concealed mechanism's parameters, scaled to the median specimen at the shortest span.
+  const Section median{4.34e-3, 4.34e-3, 0.42e-3};
+  const double C30 = 0.03 * 0.03 * 0.03 / (48 * 2e9 * median.second_moment());
+  nlohmann::json params = nlohmann::json::object();
+  std::vector<double> p;
+  if (o.mechanism == "shear_deformation") p = {3 + 9 * m};
+  if (o.mechanism == "load_train_compliance") p = {(0.03 + 0.07 * m) * C30};
+  if (o.mechanism == "local_indentation") {
+    const double F = 8.0, q = F / (2e9 * median.depth_m * median.depth_m);
+    p = {(0.03 + 0.07 * m) * C30 * F / (median.depth_m * std::cbrt(q * q))};
+  }
+  if (o.mechanism == "seating_toe") p = {(0.01 + 0.02 * m) * 1e-3};
+  if (o.mechanism == "support_friction") p = {0.05 + 0.2 * m};
+  if (o.mechanism == "viscoelasticity") p = {0.03 + 0.07 * m, rng.uniform(3, 20)};
+  if (o.mechanism == "large_deflection") p = {(rng.uniform(0, 1) < 0.5 ? -1 : 1) * (6 + 14 * m)};
+  if (o.mechanism == "damage") {
+    const double e0 = (0.4 + 0.3 * rng.uniform(0, 1)) * eps_max;
+    p = {e0, (3.0 - 1.5 * m) * eps_max};
+  }
+  std::vector<std::string> ids;
+  if (!null) ids.push_back(o.mechanism);
+  SeriesModel model(truth_series, std::make_shared<ClosedFormBeam>(), ids);
+  std::vector<double> theta(model.size(), 0.0);
+  for (int i = 0; i < o.specimens; ++i) theta[model.specimen_param(i)] = std::log(E_true[i] / 1e9);
+  if (!null) {
+    const auto specs = model.mechanism(0).parameters();
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      theta[model.mechanism_offset(0) + k] = to_internal(specs[k], p[k]);
+      params[specs[k].name] = p[k] * specs[k].display_scale;
+    }
+  }
+
+  // Zero offsets: the crosshead is zeroed at a preload of 0.05-0.15 N (bisection on u0).
+  nlohmann::json preloads = nlohmann::json::array();
+  for (int i = 0; i < o.specimens; ++i) {
+    State carried;
+    for (std::size_t j : truth_series.tests_of_specimen[i]) {
+      TestInfo& t = truth_series.tests[j];
+      const double pre = rng.uniform(0.05, 0.15);
+      const std::size_t n = t.analysed;
+      t.analysed = 1;
+      double lo = -2e-3, hi = 0.0;  // u0 in m: force at u = 0 falls as u0 rises
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        theta[model.offset_param(j)] = 1e3 * mid;
+        State st = carried;
+        const double f = model.predict_test(theta, j, st)[0];
+        (f > pre ? lo : hi) = mid;
+      }
+      theta[model.offset_param(j)] = 1e3 * 0.5 * (lo + hi);
+      t.analysed = n;
+      State st = carried;
+      t.recording.force_N = model.predict_test(theta, j, st);
+      carried.max_strain = st.max_strain;
+      preloads.push_back(pre);
+    }
+  }
+
+  // Load-cell noise: AR(1) (drift, electronics) + white, quantised to 5 mN.
+  for (auto& t : truth_series.tests) {
+    const double rho = rng.uniform(0.5, 0.9), marginal = rng.uniform(0.004, 0.010);
+    const double innov = marginal * std::sqrt(1 - rho * rho);
+    double a = rng.normal(marginal);
+    for (auto& f : t.recording.force_N) {
+      a = rho * a + rng.normal(innov);
+      f = std::round((f + a + rng.normal(0.002)) / 0.005) * 0.005;
+    }
+  }
+
+  SynthSeries out;
+  out.series = truth_series;
+  out.series.name = "synthetic-" + std::to_string(o.seed);
+  out.series.material = "synthetic wheat straw";
+  out.series.note = "generated by straw synth (seed " + std::to_string(o.seed) +
+                    "); the mechanism is concealed in truth.json";
+  nlohmann::json E = nlohmann::json::array();
+  for (int i = 0; i < o.specimens; ++i) {
+    auto& sec = out.series.specimens[i].section;  // "measured" with 1 % error
+    sec.depth_m *= 1 + 0.01 * rng.normal(1.0);
+    sec.width_m = sec.depth_m;
+    sec.wall_m *= 1 + 0.01 * rng.normal(1.0);
+    E.push_back(E_true[i] / 1e9);
+  }
+  out.truth = {{"mechanism", o.mechanism}, {"magnitude", m},     {"parameters", params},
+               {"seed", o.seed},           {"E_true_GPa", E},   {"preload_N", preloads}};
+  return out;
+}
+
+std::string to_bluehill_csv(const Recording& r) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "General : Start date,\"2026-01-01\"\nSpecimen notes : Source,\"straw synth\"\n\n"
+       "Time,Extension,Load\n(s),(mm),(N)\n";
+  for (std::size_t i = 0; i < r.size(); ++i)
+    s << '"' << r.time_s[i] << "\",\"" << r.displacement_m[i] * 1e3 << "\",\"" << r.force_N[i]
+      << "\"\n";
+  return s.str();
+}
+
+std::string to_semicolon_csv(const Recording& r) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "Pr\xfc" "fzeit;Standardweg;Standardkraft\ns;mm;N\n";  // latin-1, as testXpert writes it
+  auto comma = [](double v) {
+    std::ostringstream t;
+    t.precision(9);
+    t << v;
+    std::string x = t.str();
+    for (auto& c : x)
+      if (c == '.') c = ',';
+    return x;
+  };
+  for (std::size_t i = 0; i < r.size(); ++i)
+    s << comma(r.time_s[i]) << ';' << comma(r.displacement_m[i] * 1e3) << ';'
+      << comma(r.force_N[i]) << "\n";
+  return s.str();
+}
+
+void write_series(const SynthSeries& s, const std::string& dir, const std::string& format) {
+  make_directories(dir);
+  std::ostringstream t;
+  t.precision(6);
+  t << "# Synthetic series written by `straw synth`; the mechanism is in truth.json.\n";
+  t << "[series]\nname = \"" << s.series.name << "\"\nmaterial = \"" << s.series.material
+    << "\"\nnote = \"" << s.series.note << "\"\n\n";
+  for (const auto& sp : s.series.specimens)
+    t << "[[specimen]]\nid = \"" << sp.id << "\"\nouter_diameter_mm = " << sp.section.depth_m * 1e3
+      << "\nwall_thickness_mm = " << sp.section.wall_m * 1e3
+      << "\nlength_mm = " << sp.length_m * 1e3 << "\n\n";
+  for (const auto& tt : s.series.tests) {
+    const std::string file = tt.id + (format == "semicolon" ? ".txt" : ".csv");
+    t << "[[test]]\nspecimen = \"" << s.series.specimens[tt.specimen].id << "\"\nfile = \"" << file
+      << "\"\nspan_mm = " << tt.span_m * 1e3 << "\nindenter_diameter_mm = "
+      << tt.indenter_diameter_m * 1e3 << "\ncrosshead_speed_mm_per_min = "
+      << tt.speed_m_per_s * 60e3 << "\nprotocol = \"" << tt.protocol << "\"\n\n";
+    const std::string text = format == "bluehill"    ? to_bluehill_csv(tt.recording)
+                             : format == "semicolon" ? to_semicolon_csv(tt.recording)
+                                                     : to_plain_csv(tt.recording);
+    write_file_atomic((fs::path(dir) / file).string(), text);
+  }
+  write_file_atomic((fs::path(dir) / "series.toml").string(), t.str());
+  write_json((fs::path(dir) / "truth.json").string(), s.truth);
+}
+
+}  // namespace straw::diagnosis

@@ -1,0 +1,43 @@
+// Synthetic series with a concealed mechanism (or none), for the blind evaluation.
+//
+// Each specimen (modulus log-normal with CV 0.3, diameter and wall varying by 8 % and 10 %,
+// "measured" with 1 % error) is tested at three spans in run order:
+//   30 mm load-unload at 2 mm/min, 50 mm load-hold(30 s)-unload at 20 mm/min,
+//   70 mm two cycles of increasing amplitude at 10 mm/min,
+// to surface strains of 0.75, 1.1 and 0.75/1.5 % -- a protocol under which every mechanism of
+// the catalogue is identifiable (several spans, speeds, unloading, holds).  Forces come from the
+// same response model the diagnosis fits (model.h) with the true geometry; the noise is what a
+// load cell gives: AR(1)-correlated noise plus white noise, quantised, on a preload.
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "series.h"
+
+namespace straw::diagnosis {
+
+struct SynthOptions {
+  std::string mechanism = "null";  // "null" or a mechanism id
+  unsigned long seed = 1;
+  int specimens = 4;
+  double sample_rate_hz = 20;
+  double magnitude = -1;           // position in the mechanism's range [0, 1]; < 0: drawn
+  std::string format = "plain";    // plain | bluehill | semicolon (exercises the readers)
+};
+
+struct SynthSeries {
+  Series series;          // with the *measured* geometry, as written to series.toml
+  nlohmann::json truth;   // mechanism, its parameters, magnitude, true moduli (concealed)
+};
+
+SynthSeries synthesize(const SynthOptions& options);
+/// Write series.toml, the recordings and truth.json (kept apart from what diagnose reads).
+void write_series(const SynthSeries& s, const std::string& dir, const std::string& format);
+
+std::string to_bluehill_csv(const Recording& r);
+std::string to_semicolon_csv(const Recording& r);
+
+}  // namespace straw::diagnosis
