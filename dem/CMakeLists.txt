@@ -1,4 +1,19 @@
 # The DEM engine and the flexible straw (issue: dem).  No deal.II in here.
-add_library(straw_dem cli.cpp)
+add_library(straw_dem
+  bodies/rigid_body.cpp
+  bodies/clump.cpp
+  contact/hertz_mindlin.cpp
+  bond/parallel_bond.cpp
+  walls/walls.cpp
+  neighbors/linked_cells.cpp
+  system.cpp
+  solver/time_step.cpp
+  straw/straw_builder.cpp
+  straw/network_stiffness.cpp
+  rig/three_point_bending.cpp
+  io/case_reader.cpp
+  io/vtk.cpp
+  cli.cpp)
 target_link_libraries(straw_dem PUBLIC straw_case straw_beam Eigen3::Eigen CLI11::CLI11 Threads::Threads)
-target_compile_options(straw_dem PRIVATE ${STRAW_WARNINGS})
+# -fno-math-errno lets sqrt inline; it does not change any result.
+target_compile_options(straw_dem PRIVATE ${STRAW_WARNINGS} -fno-math-errno)

@@ -1,4 +1,107 @@
+// `straw dem CASE.toml --out DIR`: one virtual three-point bending test.
+// `straw bench dem`: steps/s and bond updates/s of the clumped straw and the fully bonded wall.
 #include "cli.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "dem/dem_bending_test.h"
+#include "dem/model.h"
+#include "dem/rig/three_point_bending.h"
+
 namespace straw::dem {
-void register_commands(CLI::App& /*app*/, CLI::App& /*bench*/) {}
+
+namespace {
+
+void run_case(const std::string& path, const std::string& out, bool rig_speed, bool quiet) {
+  DemBendingCase c = load_dem_bending_case(path);
+  if (rig_speed) {
+    auto s = std::make_shared<SolverSettings>(*c.solver);
+    s->loading_speed_m_per_s.reset();  // the laboratory's speed from [rig]
+    c.solver = s;
+  }
+  RunOptions o;
+  o.output_dir = out;
+  o.progress = !quiet;
+  const DemBendingResult r = run_dem_bending_test(c, o);
+  std::printf("%s: topology %s, %ld bonds (%d per middle interface), dt = %.3g s, %ld steps, %.2f s\n",
+              path.c_str(), r.topology.c_str(), r.bonds_total,
+              r.bonds_per_interface.empty() ? 0 : r.bonds_per_interface[r.bonds_per_interface.size() / 2],
+              r.dt_s, r.steps, r.wall_s);
+  std::printf("  slope %.5g N/mm (R^2 %.6f) -> E_eq6 = %.5g GPa (span %.4g mm); indenter-based %.5g N/mm -> %.5g GPa\n",
+              r.slope_N_per_m * 1e-3, r.r_squared, r.E_eq6_Pa * 1e-9, r.span_m * 1e3,
+              r.slope_indenter_N_per_m * 1e-3, r.E_eq6_indenter_Pa * 1e-9);
+  std::printf("  bond-network beam prediction %.5g GPa; max KE / bond energy %.3g; results in %s\n",
+              r.predicted_E_eq6_Pa * 1e-9, r.kinetic_energy_ratio, out.c_str());
+}
+
+struct BenchLine {
+  std::string label;
+  long bonds;
+  long steps;
+  double seconds;
+};
+
+BenchLine bench_steps(const DemBendingCase& c, const std::string& label, long steps) {
+  ThreePointBending rig(c);
+  rig.start_loading();
+  System& s = rig.system();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long i = 0; i < steps; ++i) s.step();
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {label, static_cast<long>(s.bonds.size()), steps, dt};
+}
+
+void bench(const std::string& path, long steps, bool full) {
+  const DemBendingCase base = load_dem_bending_case(path);
+  std::printf("straw bench dem: case %s, %ld steps of loading per model, one thread\n", path.c_str(), steps);
+  std::printf("%-28s %8s %12s %14s %10s\n", "model", "bonds", "steps/s", "bond upd/s", "dt_s");
+  for (Topology t : {Topology::axis, Topology::contact, Topology::fully_bonded}) {
+    DemBendingCase c = base;
+    auto m = std::make_shared<StrawModel>(*base.model);
+    m->topology = t;
+    c.model = m;
+    ThreePointBending probe(c);
+    const double dt = probe.system().dt;
+    const BenchLine b = bench_steps(c, to_string(t), t == Topology::fully_bonded ? steps / 10 : steps);
+    std::printf("%-28s %8ld %12.4g %14.4g %10.3g\n", b.label.c_str(), b.bonds, b.steps / b.seconds,
+                b.bonds * b.steps / b.seconds, dt);
+  }
+  if (!full) return;
+  std::printf("\nfull quasi-static runs to the evaluation deflection (clumped straw):\n");
+  for (Topology t : {Topology::axis, Topology::contact}) {
+    DemBendingCase c = base;
+    auto m = std::make_shared<StrawModel>(*base.model);
+    m->topology = t;
+    c.model = m;
+    const DemBendingResult r = run_dem_bending_test(c);
+    std::printf("  %-8s %8ld steps  %.3f s  (%.4g steps/s, %.4g bond upd/s)  E_eq6 %.4g GPa  KE ratio %.2g\n",
+                to_string(t).c_str(), r.steps, r.wall_s, r.steps / r.wall_s, r.bonds_total * r.steps / r.wall_s,
+                r.E_eq6_Pa * 1e-9, r.kinetic_energy_ratio);
+  }
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app, CLI::App& bench_app) {
+  auto* cmd = app.add_subcommand("dem", "Run one DEM three-point bending test");
+  static std::string case_path, out_dir = "out/dem";
+  static bool rig_speed = false, quiet = false;
+  cmd->add_option("case", case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/)");
+  cmd->add_flag("--rig-speed", rig_speed, "load at the rig's speed ([rig] speed_mm_per_min), e.g. 10 mm/min");
+  cmd->add_flag("--quiet", quiet, "no progress line");
+  cmd->callback([] { run_case(case_path, out_dir, rig_speed, quiet); });
+
+  auto* b = bench_app.add_subcommand("dem", "DEM engine: steps/s and bond updates/s");
+  static std::string bench_case = "cases/paper/bending.toml";
+  static long bench_steps_n = 20000;
+  b->add_option("--case", bench_case, "case file")->check(CLI::ExistingFile);
+  b->add_option("--steps", bench_steps_n, "loading steps timed per model");
+  static bool bench_full = false;
+  b->add_flag("--full", bench_full, "also time complete quasi-static runs to the evaluation deflection");
+  b->callback([] { bench(bench_case, bench_steps_n, bench_full); });
+}
+
 }  // namespace straw::dem

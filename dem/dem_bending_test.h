@@ -62,6 +62,31 @@ struct DemBendingResult {
   long steps = 0;
   double wall_s = 0;
   double kinetic_energy_ratio = 0;  // max over the evaluated range of KE / bond strain energy
+
+  // Added by the engine (not part of the original contract).
+  std::vector<double> kinetic_energy_J;  // at each recorded point
+  std::vector<double> bond_energy_J;
+  double span_m = 0;
+  double slope_indenter_N_per_m = 0;  // force vs indenter displacement up to the same deflection
+  double E_eq6_indenter_Pa = 0;
+  double r_squared_indenter = 0;
+  double loading_speed_m_per_s = 0;
+  double dt_rayleigh_s = 0;
+  double dt_bond_s = 0;               // 2 / fastest bond mode (power iteration)
+  double omega_bond_translational_rad_per_s = 0;
+  double omega_bond_rotational_rad_per_s = 0;
+  double omega_bond_max_rad_per_s = 0;
+  double density_kg_per_m3 = 0;       // Eq. 8
+  double unit_volume_m3 = 0;
+  double unit_mass_kg = 0;
+  long bonds_total = 0;
+  std::string topology;
+  std::string bond_pairing;
+  double predicted_EI_N_m2 = 0;       // bond network as a beam (straw/network_stiffness.h)
+  double predicted_slope_N_per_m = 0;
+  double predicted_E_eq6_Pa = 0;
+  double first_bending_period_s = 0;  // T1 = (2/pi) L^2 sqrt(rho A / EI) of the predicted beam
+  double loading_time_s = 0;
   nlohmann::json to_json() const;   // summary.json (keys name units)
 };
 

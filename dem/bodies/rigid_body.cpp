@@ -1,0 +1,55 @@
+#include "rigid_body.h"
+
+#include <cmath>
+
+namespace straw::dem {
+
+namespace {
+/// Quaternion of the rotation vector phi (exact exponential map).
+Quat exp_rotation(const Vec3& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-300) return Quat::Identity();
+  const double h = 0.5 * angle;
+  const Vec3 axis = phi / angle;
+  return Quat(std::cos(h), std::sin(h) * axis.x(), std::sin(h) * axis.y(), std::sin(h) * axis.z());
+}
+double sign(double v) { return (v > 0) - (v < 0); }
+}  // namespace
+
+Vec3 RigidBody::angular_velocity(const Quat& orientation, const Vec3& L_world) const {
+  const Mat3 R = orientation.toRotationMatrix();
+  const Vec3 Lb = R.transpose() * L_world;
+  return R * Lb.cwiseQuotient(principal_inertia);
+}
+
+void RigidBody::set_angular_velocity(const Vec3& w_world) {
+  const Mat3 R = rotation();
+  L = R * principal_inertia.cwiseProduct(R.transpose() * w_world);
+  w = w_world;
+}
+
+double RigidBody::kinetic_energy() const { return 0.5 * mass * v.squaredNorm() + 0.5 * w.dot(L); }
+
+void apply_local_damping(const RigidBody& b, double alpha, Vec3& force, Vec3& torque) {
+  for (int i = 0; i < 3; ++i) {
+    force[i] -= alpha * std::abs(force[i]) * sign(b.v[i]);
+    torque[i] -= alpha * std::abs(torque[i]) * sign(b.w[i]);
+  }
+}
+
+void advance(RigidBody& b, const Vec3& force, const Vec3& torque, double dt) {
+  if (!b.fixed_translation) {
+    b.v += (dt / b.mass) * force;
+    b.x += dt * b.v;
+  }
+  if (!b.fixed_rotation) {
+    b.L += dt * torque;
+    // Implicit midpoint for the orientation: omega from L at the predicted mid-step orientation.
+    const Vec3 w0 = b.angular_velocity(b.q, b.L);
+    const Quat q_mid = (exp_rotation(0.5 * dt * w0) * b.q).normalized();
+    b.w = b.angular_velocity(q_mid, b.L);
+    b.q = (exp_rotation(dt * b.w) * b.q).normalized();
+  }
+}
+
+}  // namespace straw::dem

@@ -1,0 +1,41 @@
+// A rigid body (a single sphere or a multi-sphere clump) and its time integrator.
+//
+// Orientation is a unit quaternion from the body's principal frame to the world; the inertia
+// tensor is diagonal in that frame.  The integrator is the leapfrog scheme of DEM codes written for
+// non-spherical inertia: angular MOMENTUM is advanced by the torque, and the angular velocity is
+// recovered as omega = R I^-1 R^T L at the mid-step orientation (implicit-midpoint predictor-
+// corrector), so a free asymmetric body precesses correctly instead of spinning about a fixed axis.
+#pragma once
+
+#include "dem/core/types.h"
+
+namespace straw::dem {
+
+struct RigidBody {
+  double mass = 0;
+  Vec3 principal_inertia = Vec3::Zero();  // diagonal of the inertia tensor in the body frame
+  Vec3 x = Vec3::Zero();                  // centre of mass (world)
+  Vec3 v = Vec3::Zero();                  // velocity at the half step
+  Quat q = Quat::Identity();              // body -> world
+  Vec3 L = Vec3::Zero();                  // angular momentum (world) at the half step
+  Vec3 w = Vec3::Zero();                  // angular velocity (world) at the half step
+  bool fixed_translation = false;
+  bool fixed_rotation = false;
+
+  Mat3 rotation() const { return q.toRotationMatrix(); }
+  /// omega = R I^-1 R^T L for a given orientation.
+  Vec3 angular_velocity(const Quat& orientation, const Vec3& L_world) const;
+  /// Set the angular velocity (world) and the matching angular momentum.
+  void set_angular_velocity(const Vec3& w_world);
+  double kinetic_energy() const;
+};
+
+/// Cundall's local non-viscous damping (PFC): each force/torque component is reduced by
+/// alpha |F_i| against the sign of the matching velocity component.  It removes kinetic energy
+/// without a rate-dependent force at steady state.
+void apply_local_damping(const RigidBody& b, double alpha, Vec3& force, Vec3& torque);
+
+/// One leapfrog step: v, L at t+dt/2, x, q at t+dt, from the force and torque at t.
+void advance(RigidBody& b, const Vec3& force, const Vec3& torque, double dt);
+
+}  // namespace straw::dem

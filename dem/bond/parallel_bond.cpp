@@ -1,0 +1,129 @@
+#include "parallel_bond.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace straw::dem {
+
+BondPairing bond_pairing_from_name(const std::string& name) {
+  if (name == "potyondy_cundall") return BondPairing::potyondy_cundall;
+  if (name == "paper_literal") return BondPairing::paper_literal;
+  throw std::invalid_argument("unknown bond pairing '" + name + "'");
+}
+std::string to_string(BondPairing p) {
+  return p == BondPairing::potyondy_cundall ? "potyondy_cundall" : "paper_literal";
+}
+
+ParallelBondLaw::ParallelBondLaw(const BondParameters& p, BondPairing pairing) : p_(p), pairing_(pairing) {
+  const double R = p.disk_radius_m;
+  A_ = std::numbers::pi * R * R;                 // Eq. 2
+  J_ = 0.5 * std::numbers::pi * R * R * R * R;   // Eq. 3
+  kn_A_ = p.normal_stiffness_per_area_N_per_m3 * A_;
+  ks_A_ = p.shear_stiffness_per_area_N_per_m3 * A_;
+  if (pairing == BondPairing::potyondy_cundall) {
+    k_bend_ = p.normal_stiffness_per_area_N_per_m3 * 0.5 * J_;  // k_nb I, I = J/2
+    k_twist_ = p.shear_stiffness_per_area_N_per_m3 * J_;        // k_tb J
+  } else {
+    k_bend_ = p.shear_stiffness_per_area_N_per_m3 * J_;   // Eq. 1 as printed: M_t with k_tb J
+    k_twist_ = p.normal_stiffness_per_area_N_per_m3 * J_; // Eq. 1 as printed: M_n with k_nb J
+  }
+}
+
+BondStress ParallelBondLaw::stresses(double tension, double shear, double bending, double twist) const {
+  const double R = p_.disk_radius_m;
+  return {tension / A_ + 2.0 * std::abs(bending) * R / J_,  // Eq. 4
+          std::abs(shear) / A_ + std::abs(twist) * R / J_};  // Eq. 5, torsion T R / J
+}
+
+bool ParallelBondLaw::breaks(const BondStress& s) const {
+  return s.sigma_max_Pa > p_.critical_normal_stress_Pa || s.tau_max_Pa > p_.critical_shear_stress_Pa;
+}
+
+void BondSet::add(int a, int b, const Vec3& pa, const Vec3& pb, const std::vector<RigidBody>& bodies, int t) {
+  const Vec3 xa = bodies[a].x + bodies[a].rotation() * pa;
+  const Vec3 xb = bodies[b].x + bodies[b].rotation() * pb;
+  const Vec3 d = xb - xa;
+  if (!(d.norm() > 0)) throw std::invalid_argument("BondSet::add: coincident anchors");
+  body_a.push_back(a);
+  body_b.push_back(b);
+  anchor_a.push_back(pa);
+  anchor_b.push_back(pb);
+  force.push_back(Vec3::Zero());
+  moment.push_back(Vec3::Zero());
+  axis.push_back(d.normalized());
+  broken.push_back(0);
+  tag.push_back(t);
+}
+
+int update_bonds(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
+                 const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force,
+                 std::vector<Vec3>& torque) {
+  int newly_broken = 0;
+  const std::size_t n_bonds = B.size();
+  for (std::size_t i = 0; i < n_bonds; ++i) {
+    if (B.broken[i]) continue;
+    const int a = B.body_a[i], b = B.body_b[i];
+    const RigidBody& A = bodies[a];
+    const RigidBody& Bd = bodies[b];
+    const Vec3 xa = A.x + R[a] * B.anchor_a[i];
+    const Vec3 xb = Bd.x + R[b] * B.anchor_b[i];
+    const Vec3 xc = 0.5 * (xa + xb);
+    const Vec3 n = (xb - xa).normalized();
+    // Rotate the stored loads with the bond: shortest arc from the old axis (Rodrigues with
+    // k = n_old x n), then the mean spin of the two bodies about the axis (Cayley); both exact
+    // rotations, shared by force and moment.
+    const Vec3& n_old = B.axis[i];
+    const Vec3 k = n_old.cross(n);
+    const double c = n_old.dot(n);
+    const double inv_1c = 1.0 / (1.0 + c);
+    const Vec3 tw = (0.25 * (A.w + Bd.w).dot(n) * dt) * n;  // half the twist angle along n
+    const double cay = 2.0 / (1.0 + tw.squaredNorm());
+    auto rotate = [&](const Vec3& v) {
+      const Vec3 u = c * v + k.cross(v) + k * (k.dot(v) * inv_1c);
+      const Vec3 au = tw.cross(u);
+      return Vec3(u + cay * (au + tw.cross(au)));
+    };
+    Vec3 F = rotate(B.force[i]);
+    Vec3 M = rotate(B.moment[i]);
+    B.axis[i] = n;
+    // Eq. 1: increments from the relative velocity at the bond centre and the relative spin.
+    const Vec3 ra = xc - A.x, rb = xc - Bd.x;
+    const Vec3 v_rel = (Bd.v + Bd.w.cross(rb)) - (A.v + A.w.cross(ra));
+    const Vec3 w_rel = Bd.w - A.w;
+    const BondRates rate = bond_rates(law, n, v_rel, w_rel);
+    F += dt * rate.force_rate;
+    M += dt * rate.moment_rate;
+    B.force[i] = F;
+    B.moment[i] = M;
+    // Eq. 4-5.
+    const double Fn = F.dot(n), Mn = M.dot(n);
+    const BondStress s = law.stresses(-Fn, (F - Fn * n).norm(), (M - Mn * n).norm(), Mn);
+    if (law.breaks(s)) {
+      B.broken[i] = 1;
+      ++newly_broken;
+      continue;
+    }
+    force[b] += F;
+    torque[b] += rb.cross(F) + M;
+    force[a] -= F;
+    torque[a] -= ra.cross(F) + M;
+  }
+  return newly_broken;
+}
+
+double bond_strain_energy(const BondSet& B, const ParallelBondLaw& law) {
+  double e = 0;
+  for (std::size_t i = 0; i < B.size(); ++i) {
+    if (B.broken[i]) continue;
+    const Vec3& n = B.axis[i];
+    const double Fn = B.force[i].dot(n), Mn = B.moment[i].dot(n);
+    e += 0.5 * Fn * Fn / law.axial_stiffness() +
+         0.5 * (B.force[i] - Fn * n).squaredNorm() / law.shear_stiffness() +
+         0.5 * Mn * Mn / law.twist_stiffness() +
+         0.5 * (B.moment[i] - Mn * n).squaredNorm() / law.bending_stiffness();
+  }
+  return e;
+}
+
+}  // namespace straw::dem

@@ -1,0 +1,62 @@
+#include "hertz_mindlin.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace straw::dem {
+
+HertzMindlin::HertzMindlin(const ElasticMaterial& a, const ElasticMaterial& b,
+                           const InteractionParameters& p)
+    : mu_s_(p.static_friction), mu_r_(p.rolling_friction) {
+  // 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2;  1/G* = (2 - nu1)/G1 + (2 - nu2)/G2  (EDEM manual)
+  E_star_ = 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus() +
+                   (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus());
+  G_star_ = 1.0 / ((2 - a.poisson_ratio) / a.shear_modulus_Pa + (2 - b.poisson_ratio) / b.shear_modulus_Pa);
+  // beta = ln e / sqrt(ln^2 e + pi^2)  (EDEM manual; 0 for e = 1)
+  const double le = std::log(p.restitution);
+  beta_ = le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
+}
+
+double HertzMindlin::normal_elastic_force(double d, double R) const {
+  return 4.0 / 3.0 * E_star_ * std::sqrt(R) * d * std::sqrt(d);
+}
+double HertzMindlin::normal_stiffness(double d, double R) const { return 2.0 * E_star_ * std::sqrt(R * d); }
+double HertzMindlin::tangential_stiffness(double d, double R) const { return 8.0 * G_star_ * std::sqrt(R * d); }
+
+ContactForce HertzMindlin::compute(double overlap, const Vec3& n, const Vec3& v_rel, const Vec3& w_rel,
+                                   double R_star, double m_star, double r_roll, double dt,
+                                   Vec3& xi) const {
+  constexpr double c56 = 1.8257418583505538;  // 2 sqrt(5/6), EDEM damping prefactor
+  ContactForce out;
+  const double sqrt_Rd = std::sqrt(R_star * overlap);
+  const double Sn = 2.0 * E_star_ * sqrt_Rd;
+  const double St = 8.0 * G_star_ * sqrt_Rd;
+  const double vn = v_rel.dot(n);
+  const Vec3 vt = v_rel - vn * n;
+
+  // Normal: Hertz + damping F_n^d = -2 sqrt(5/6) beta sqrt(S_n m*) v_n (beta < 0).
+  const double Fn = 4.0 / 3.0 * E_star_ * sqrt_Rd * overlap - c56 * (-beta_) * std::sqrt(Sn * m_star) * vn;
+
+  // Tangential history stays in the tangent plane (rotated with the contact, magnitude kept).
+  const double xi_len = xi.norm();
+  xi -= xi.dot(n) * n;
+  const double xi_new_len = xi.norm();
+  if (xi_new_len > 0) xi *= xi_len / xi_new_len;
+  xi += dt * vt;
+  Vec3 Ft = -St * xi - c56 * (-beta_) * std::sqrt(St * m_star) * vt;
+  // Coulomb limit: slide, keeping the spring at the limit.
+  const double Ft_max = mu_s_ * std::max(Fn, 0.0);
+  const double Ft_len = Ft.norm();
+  if (Ft_len > Ft_max) {
+    Ft *= Ft_max / Ft_len;
+    xi = St > 0 ? Vec3(-Ft / St) : Vec3::Zero();
+  }
+  out.normal_force = Fn;
+  out.force = Fn * n + Ft;
+  // EDEM rolling friction type A: tau = -mu_r F_n R omega_hat.
+  const double wl = w_rel.norm();
+  if (mu_r_ > 0 && wl > 0) out.rolling_torque = -(mu_r_ * std::abs(Fn) * r_roll / wl) * w_rel;
+  return out;
+}
+
+}  // namespace straw::dem

@@ -1,0 +1,124 @@
+// Reading a DEM bending case: the shared [specimen], [rig], [evaluation] (cases/) and [dem].
+// Every value is checked; errors name the file, the line and the key (straw::Table).
+#include <cmath>
+#include <numbers>
+
+#include "dem/dem_bending_test.h"
+#include "dem/model.h"
+
+namespace straw::dem {
+
+Topology topology_from_name(const std::string& n) {
+  if (n == "axis") return Topology::axis;
+  if (n == "contact") return Topology::contact;
+  if (n == "fully_bonded") return Topology::fully_bonded;
+  throw std::invalid_argument("unknown topology '" + n + "'");
+}
+std::string to_string(Topology t) {
+  switch (t) {
+    case Topology::axis: return "axis";
+    case Topology::contact: return "contact";
+    case Topology::fully_bonded: return "fully_bonded";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr Bounds fraction_open{0.0, 1.0, false, true};  // [0, 1)
+
+UnitGeometry read_unit(const Table& t) {
+  UnitGeometry g;
+  g.outer_diameter_m = 1e-3 * t.number("outer_diameter_mm", positive);
+  g.inner_diameter_m = 1e-3 * t.number("inner_diameter_mm", non_negative);
+  if (g.inner_diameter_m >= g.outer_diameter_m) t.fail("inner_diameter_mm", "must be smaller than outer_diameter_mm");
+  g.height_m = 1e-3 * t.number("height_mm", positive);
+  g.sphere_diameter_m = 1e-3 * t.number("sphere_diameter_mm", positive);
+  g.spheres_per_ring = static_cast<int>(t.integer("spheres_per_ring", 1, 10000));
+  g.layers = static_cast<int>(t.integer("layers", 1, 1000));
+  g.units = static_cast<int>(t.integer("count", 3, 100000));
+  g.layer_twist_rad = std::numbers::pi / 180.0 * t.number_or("layer_twist_deg", 0.0);
+  t.finish();
+  return g;
+}
+
+InteractionParameters read_interaction(const Table& t, const std::string& prefix) {
+  InteractionParameters p;
+  p.restitution = t.number(prefix + "_restitution", unit_interval_open_closed);
+  p.static_friction = t.number(prefix + "_static_friction", non_negative);
+  p.rolling_friction = t.number(prefix + "_rolling_friction", non_negative);
+  return p;
+}
+
+}  // namespace
+
+DemBendingCase read_dem_bending_case(const Table& root) {
+  DemBendingCase c;
+  c.source = root.file();
+  c.specimen = read_specimen(root);
+  c.rig = read_rig(root, c.specimen);
+  c.evaluation = read_evaluation(root);
+  auto model = std::make_shared<StrawModel>();
+  auto solver = std::make_shared<SolverSettings>();
+
+  const Table dem = root.table("dem");
+  model->topology = topology_from_name(dem.choice("topology", {"axis", "contact", "fully_bonded"}));
+  model->pairing = bond_pairing_from_name(
+      dem.choice_or("bond_pairing", {"potyondy_cundall", "paper_literal"}, "potyondy_cundall"));
+  model->support_edge_radius_m = 1e-3 * dem.number_or("support_edge_radius_mm", 0.5, positive);
+
+  model->unit = read_unit(dem.table("unit"));
+
+  const Table b = dem.table("bond");
+  c.bond.disk_radius_m = 1e-3 * b.number("disk_radius_mm", positive);
+  c.bond.normal_stiffness_per_area_N_per_m3 = b.number("normal_stiffness_per_area_N_per_m3", positive);
+  c.bond.shear_stiffness_per_area_N_per_m3 = b.number("shear_stiffness_per_area_N_per_m3", positive);
+  c.bond.critical_normal_stress_Pa = 1e6 * b.number("critical_normal_stress_MPa", positive);
+  c.bond.critical_shear_stress_Pa = 1e6 * b.number("critical_shear_stress_MPa", positive);
+  if (model->topology == Topology::axis) {
+    if (b.has("contact_radius_mm"))
+      b.fail("contact_radius_mm", "only used by the 'contact' and 'fully_bonded' topologies, not 'axis'");
+  } else {
+    model->bond_contact_radius_m = 1e-3 * b.number("contact_radius_mm", positive);
+  }
+  b.finish();
+
+  const Table m = dem.table("materials");
+  model->straw.shear_modulus_Pa = 1e6 * m.number("straw_shear_modulus_MPa", positive);
+  model->straw.poisson_ratio = m.number("straw_poisson_ratio", poisson_ratio);
+  model->steel.shear_modulus_Pa = 1e9 * m.number("steel_shear_modulus_GPa", positive);
+  model->steel.poisson_ratio = m.number("steel_poisson_ratio", poisson_ratio);
+  model->steel_density_kg_per_m3 = m.number("steel_density_kg_per_m3", positive);
+  model->straw_steel = read_interaction(m, "straw_steel");
+  if (m.boolean_or("straw_straw_contact", false)) model->straw_straw = read_interaction(m, "straw_straw");
+  m.finish();
+
+  if (auto s = dem.optional_table("solver")) {
+    solver->time_step_s = s->optional_number("time_step_s", positive);
+    solver->dt_safety = s->number_or("dt_safety", solver->dt_safety, Bounds{0.0, 1.0, true, false});
+    solver->local_damping = s->number_or("local_damping", solver->local_damping, fraction_open);
+    if (auto v = s->optional_number("loading_speed_mm_per_s", positive)) solver->loading_speed_m_per_s = 1e-3 * *v;
+    solver->stop_deflection_factor =
+        s->number_or("stop_deflection_factor", solver->stop_deflection_factor, Bounds{1.0, 100.0, false, false});
+    solver->max_indenter_travel_m = 1e-3 * s->number_or("max_indenter_travel_mm", 4.0, positive);
+    solver->record_every_m = 1e-3 * s->number_or("record_every_mm", 0.002, positive);
+    solver->vtk_snapshots = static_cast<int>(s->integer_or("vtk_snapshots", solver->vtk_snapshots, 0, 1000));
+    solver->settle_time_s = s->number_or("settle_time_s", solver->settle_time_s, non_negative);
+    solver->ramp_time_s = s->optional_number("ramp_time_s", non_negative);
+    model->mass_integration_columns =
+        static_cast<int>(s->integer_or("mass_integration_columns", model->mass_integration_columns, 20, 5000));
+    s->finish();
+  }
+  dem.finish();
+  c.model = model;
+  c.solver = solver;
+  return c;
+}
+
+DemBendingCase load_dem_bending_case(const std::string& path) {
+  auto file = CaseFile::load(path);
+  file->check_top_level(known_case_sections());
+  return read_dem_bending_case(file->root());
+}
+
+}  // namespace straw::dem

@@ -1,0 +1,63 @@
+// The engine-defined parts of a DEM bending case: the straw model (unit geometry, spheres, bond
+// topology, materials) and the solver settings.  Read from [dem] by io/case_reader.cpp.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "dem/bond/parallel_bond.h"
+#include "dem/contact/hertz_mindlin.h"
+
+namespace straw::dem {
+
+/// How units are joined (reported per interface in every output).
+enum class Topology {
+  axis,          // one bond per unit pair, on the straw axis, between unit centres
+  contact,       // one bond per sphere pair of neighbouring units closer than 2 x contact radius
+  fully_bonded,  // every sphere its own body, bonded to every sphere closer than 2 x contact radius
+};
+Topology topology_from_name(const std::string& name);
+std::string to_string(Topology t);
+
+/// The hollow-cylinder unit of Fig. 1, filled with rings of spheres.
+struct UnitGeometry {
+  double outer_diameter_m = 4.34e-3;
+  double inner_diameter_m = 2.34e-3;
+  double height_m = 1.5e-3;
+  double sphere_diameter_m = 2e-3;  // the paper's 2 mm spheres (they protrude from a 1 mm wall)
+  int spheres_per_ring = 16;
+  int layers = 2;
+  int units = 54;
+  double layer_twist_rad = 0;  // rotation of each successive layer about the axis
+  /// Sphere centres lie on the wall's mid radius.
+  double ring_radius() const { return 0.25 * (outer_diameter_m + inner_diameter_m); }
+};
+
+struct StrawModel {
+  UnitGeometry unit;
+  Topology topology = Topology::contact;
+  BondPairing pairing = BondPairing::potyondy_cundall;
+  double bond_contact_radius_m = 1e-3;  // EDEM's contact radius for bond formation
+  ElasticMaterial straw{1e6, 0.4};      // Table 1
+  ElasticMaterial steel{10e9, 0.3};     // Table 1
+  double steel_density_kg_per_m3 = 7800;
+  InteractionParameters straw_steel{0.2, 0.8, 0.01};  // Table 1
+  std::optional<InteractionParameters> straw_straw;   // sphere-sphere contacts between units (off if empty)
+  double support_edge_radius_m = 0.5e-3;              // rounding of the supports' inner edges
+  int mass_integration_columns = 300;                 // grid of the sphere-union integration
+};
+
+struct SolverSettings {
+  std::optional<double> time_step_s;          // fixed step; otherwise dt_safety x critical estimate
+  double dt_safety = 0.3;
+  double local_damping = 0.7;                 // Cundall alpha
+  std::optional<double> loading_speed_m_per_s;  // quasi-static speed; empty: the rig's speed
+  double stop_deflection_factor = 1.2;        // stop at this x the evaluation deflection
+  double max_indenter_travel_m = 4e-3;        // safety stop (error if the deflection is not reached)
+  double record_every_m = 2e-6;               // indenter travel between recorded points
+  int vtk_snapshots = 4;                      // when writing output
+  double settle_time_s = 0.02;                // gravity only: settling before loading
+  std::optional<double> ramp_time_s;          // indenter acceleration time; empty: T1 of the straw
+};
+
+}  // namespace straw::dem

@@ -1,0 +1,324 @@
+#include "three_point_bending.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "dem/io/vtk.h"
+#include "dem/solver/time_step.h"
+#include "dem/straw/network_stiffness.h"
+#include "results.h"
+
+namespace straw::dem {
+
+namespace {
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
+  if (!c.model || !c.solver) throw std::invalid_argument("DemBendingCase without model or solver settings");
+  const StrawModel& m = *c.model;
+  const SolverSettings& so = *c.solver;
+  layout_ = build_straw(m, c.bond, c.specimen.mass_per_length_kg_per_m, system_);
+  const double half_span = 0.5 * c.rig.span_m;
+  if (layout_.length_m < c.rig.span_m + 2.0 * c.rig.support_contact_length_m - 1e-12)
+    throw InputError(c.source, 0, "[dem.unit] count",
+                     "the model straw (" + fmt(layout_.length_m * 1e3) + " mm) is shorter than span + 2 x "
+                     "support contact length (" + fmt((c.rig.span_m + 2 * c.rig.support_contact_length_m) * 1e3) + " mm)");
+
+  System& s = system_;
+  s.sphere_wall.emplace(m.straw, m.steel, m.straw_steel);
+  if (m.straw_straw) s.sphere_sphere.emplace(m.straw, m.straw, *m.straw_straw);
+  // Supports: flat strips whose top touches the lowest sphere, inner edges at +-L/2, rounded.
+  const double zs = layout_.z_bottom;
+  s.walls.push_back(Wall::strip("support_left", Vec3(-half_span, 0, zs), Vec3::UnitZ(), Vec3::UnitX(),
+                                -c.rig.support_contact_length_m, 0.0, m.support_edge_radius_m));
+  s.walls.push_back(Wall::strip("support_right", Vec3(half_span, 0, zs), Vec3::UnitZ(), Vec3::UnitX(), 0.0,
+                                c.rig.support_contact_length_m, m.support_edge_radius_m));
+  const double R_ind = 0.5 * c.rig.indenter_diameter_m;
+  s.walls.push_back(Wall::cylinder("indenter", Vec3(0, 0, layout_.z_top + R_ind), Vec3::UnitY(), R_ind));
+  indenter_ = 2;
+  if (c.rig.gravity) s.gravity = Vec3(0, 0, -9.81);
+
+  // Units used by the centreline deflection.
+  double best = 1e300;
+  for (double x : layout_.unit_x) best = std::min(best, std::abs(x));
+  for (std::size_t k = 0; k < layout_.unit_x.size(); ++k) {
+    if (std::abs(std::abs(layout_.unit_x[k]) - best) < 1e-12) mid_units_.push_back(static_cast<int>(k));
+    if (std::abs(layout_.unit_x[k]) >= half_span) support_units_.push_back(static_cast<int>(k));
+  }
+  if (support_units_.empty())
+    throw InputError(c.source, 0, "[rig] span_mm", "no unit of the model straw lies over the supports");
+
+  // Time step: Rayleigh for the contacts, the bond modes for the bonds, with a safety factor.
+  dt_rayleigh_ = rayleigh_time_step(layout_.sphere_radius_m, layout_.density_kg_per_m3, m.straw);
+  const BondModeEstimate est = bond_mode_estimate(s);
+  dt_bond_ = est.critical_dt();
+  w_t_ = est.omega_translational;
+  w_r_ = est.omega_rotational;
+  w_max_ = est.omega_max;
+  s.dt = so.time_step_s ? *so.time_step_s : so.dt_safety * std::min(dt_rayleigh_, dt_bond_);
+  s.local_damping = so.local_damping;
+  speed_ = so.loading_speed_m_per_s ? *so.loading_speed_m_per_s : c.rig.speed_m_per_s;
+  s.initialise();
+}
+
+double ThreePointBending::raw_deflection() const {
+  // Centreline height at x by linear interpolation between unit centres.
+  auto centre_z = [&](double x) {
+    const auto& ux = layout_.unit_x;
+    std::size_t k = 0;
+    while (k + 2 < ux.size() && ux[k + 1] < x) ++k;
+    auto unit_z = [&](std::size_t u) {
+      double z = 0;
+      for (int b : layout_.unit_bodies[u]) z += system_.bodies[b].x.z();
+      return z / static_cast<double>(layout_.unit_bodies[u].size());
+    };
+    const double t = (x - ux[k]) / (ux[k + 1] - ux[k]);
+    return (1 - t) * unit_z(k) + t * unit_z(k + 1);
+  };
+  // Deflection at midspan relative to the chord through the straw at the supports' inner edges
+  // (the span of Eq. 6), so that the overhangs' tilt and the soft support contacts drop out.
+  const double half = 0.5 * case_.rig.span_m;
+  return 0.5 * (centre_z(-half) + centre_z(half)) - centre_z(0.0);
+}
+
+void ThreePointBending::check_blow_up(double work_in) const {
+  const double ke = system_.kinetic_energy();
+  double pe_released = 0;  // gravity can feed kinetic energy too
+  if (case_.rig.gravity)
+    for (const auto& b : system_.bodies) pe_released += b.mass * 9.81 * std::max(0.0, -b.x.z());
+  const double budget = work_in + pe_released + system_.bond_energy();
+  if (!std::isfinite(ke) || ke > 10.0 * budget + 1e-12) {
+    std::ostringstream o;
+    o << "numerical blow-up at step " << system_.step_count << " (t = " << system_.time
+      << " s): kinetic energy " << ke << " J exceeds the energy put in (" << budget
+      << " J); time step dt = " << system_.dt << " s (bond-mode limit " << dt_bond_ << " s, Rayleigh "
+      << dt_rayleigh_ << " s): lower [dem.solver] dt_safety or time_step_s";
+    throw std::runtime_error(o.str());
+  }
+}
+
+void ThreePointBending::start_loading() {
+  System& s = system_;
+  Wall& ind = s.walls[indenter_];
+  const double R_ind = ind.radius;
+  if (case_.rig.gravity) {
+    ind.origin.z() += 1e-3;  // out of the way while the straw settles on the supports
+    const long n = static_cast<long>(std::ceil(case_.solver->settle_time_s / s.dt));
+    for (long i = 0; i < n; ++i) {
+      s.step();
+      if (i % 1000 == 0) check_blow_up(0.0);
+    }
+    // Lower the indenter onto the highest sphere under it (centre distance = R_ind + r).
+    double z_centre = -1e300;
+    for (std::size_t i = 0; i < s.spheres.size(); ++i) {
+      const Vec3 c = s.sphere_position(static_cast<int>(i));
+      const double reach = R_ind + s.spheres[i].radius;
+      if (std::abs(c.x()) < reach) z_centre = std::max(z_centre, c.z() + std::sqrt(reach * reach - c.x() * c.x()));
+    }
+    ind.origin.z() = z_centre;
+  }
+  ind.velocity = Vec3::Zero();  // accelerated smoothly in run() over the ramp time
+  baseline_ = raw_deflection();
+}
+
+DemBendingResult ThreePointBending::run(const RunOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  System& s = system_;
+  const SolverSettings& so = *case_.solver;
+  const double d_eval = case_.evaluation.deflection_m;
+  const double d_stop = so.stop_deflection_factor * d_eval;
+  DemBendingResult r;
+  r.span_m = case_.rig.span_m;
+  r.topology = to_string(case_.model->topology);
+  r.bond_pairing = to_string(case_.model->pairing);
+  r.density_kg_per_m3 = layout_.density_kg_per_m3;
+  r.unit_volume_m3 = layout_.unit_volume_m3;
+  r.unit_mass_kg = layout_.unit_mass_kg;
+  r.bonds_per_interface = layout_.bonds_per_interface;
+  r.bonds_total = static_cast<long>(s.bonds.size());
+  r.dt_s = s.dt;
+  r.dt_rayleigh_s = dt_rayleigh_;
+  r.dt_bond_s = dt_bond_;
+  r.omega_bond_translational_rad_per_s = w_t_;
+  r.omega_bond_rotational_rad_per_s = w_r_;
+  r.omega_bond_max_rad_per_s = w_max_;
+  r.loading_speed_m_per_s = speed_;
+  const double I_eq7 = annulus_second_moment(case_.specimen.outer_diameter_m, case_.specimen.wall_thickness_m);
+  if (case_.model->topology != Topology::fully_bonded) {
+    const NetworkBeam nb = network_beam(s, layout_, case_.model->unit.height_m);
+    r.predicted_EI_N_m2 = nb.EI_N_m2;
+    r.predicted_slope_N_per_m = nb.slope_N_per_m(case_.rig.span_m);
+    r.predicted_E_eq6_Pa = modulus_eq6(r.predicted_slope_N_per_m, case_.rig.span_m, I_eq7);
+    const double L = case_.rig.span_m;
+    r.first_bending_period_s =
+        2.0 / std::numbers::pi * L * L * std::sqrt(case_.specimen.mass_per_length_kg_per_m / nb.EI_N_m2);
+  }
+
+  start_loading();
+  const std::string vtk_dir = opt.output_dir.empty() ? "" : opt.output_dir + "/vtk";
+  int vtk_written = 0;
+  const int vtk_total = opt.output_dir.empty() ? 0 : so.vtk_snapshots;
+  if (vtk_total > 0) make_directories(vtk_dir);
+  auto snapshot = [&]() {
+    char name[64];
+    std::snprintf(name, sizeof name, "/particles_%03d.vtk", vtk_written);
+    write_vtk_particles(vtk_dir + name, s);
+    std::snprintf(name, sizeof name, "/bonds_%03d.vtk", vtk_written);
+    write_vtk_bonds(vtk_dir + name, s);
+    ++vtk_written;
+  };
+  if (vtk_total > 0) snapshot();
+
+  const double t_start = s.time;
+  const double ramp_time = so.ramp_time_s ? *so.ramp_time_s : r.first_bending_period_s;
+  const double z_ind0 = s.walls[indenter_].origin.z();
+  double work = 0;
+  double next_record = 0;
+  auto last_progress = t0;
+  const long check_every = 200;
+  while (true) {
+    const double ind_disp = z_ind0 - s.walls[indenter_].origin.z();
+    const double defl = raw_deflection() - baseline_;
+    const double force = s.walls[indenter_].force.z();
+    if (ind_disp >= next_record) {
+      r.time_s.push_back(s.time - t_start);
+      r.indenter_displacement_m.push_back(ind_disp);
+      r.centreline_deflection_m.push_back(defl);
+      r.force_N.push_back(force);
+      r.kinetic_energy_J.push_back(s.kinetic_energy());
+      r.bond_energy_J.push_back(s.bond_energy());
+      next_record += so.record_every_m;
+      if (vtk_total > 1 && defl >= d_stop * vtk_written / (vtk_total - 1) && vtk_written < vtk_total) snapshot();
+    }
+    if (defl >= d_stop) break;
+    if (ind_disp >= so.max_indenter_travel_m) {
+      std::ostringstream o;
+      o << case_.source << ": the indenter travelled " << ind_disp * 1e3 << " mm ([dem.solver] "
+        << "max_indenter_travel_mm) but the centreline deflection is only " << defl * 1e3
+        << " mm (needed " << d_stop * 1e3 << " mm)";
+      throw std::runtime_error(o.str());
+    }
+    // Smooth start (a testing machine accelerates too): v ramps up over ramp_time (cosine).
+    const double tl = s.time - t_start;
+    const double ramp = ramp_time > 0 && tl < ramp_time ? 0.5 * (1 - std::cos(std::numbers::pi * tl / ramp_time)) : 1.0;
+    s.walls[indenter_].velocity = Vec3(0, 0, -speed_ * ramp);
+    s.step();
+    work += force * speed_ * ramp * s.dt;
+    if (s.step_count % check_every == 0) {
+      check_blow_up(work);
+      if (opt.progress) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_progress).count() > 1.0) {
+          last_progress = now;
+          std::fprintf(stderr, "\rdem: step %ld  t = %.4g s  indenter %.4f mm  deflection %.4f / %.4f mm  F = %.4g N   ",
+                       s.step_count, s.time - t_start, ind_disp * 1e3, defl * 1e3, d_stop * 1e3, force);
+        }
+      }
+    }
+  }
+  if (opt.progress) std::fprintf(stderr, "\n");
+  if (vtk_total > 0 && vtk_written < vtk_total) snapshot();
+  r.steps = s.step_count;
+  r.loading_time_s = s.time - t_start;
+  r.broken_bonds = s.broken_bonds;
+
+  // Eq. 6-7: least-squares slope of force against deflection up to the evaluation deflection.
+  std::vector<double> xs, ys, xi, yi;
+  for (std::size_t i = 0; i < r.force_N.size(); ++i) {
+    if (r.centreline_deflection_m[i] <= d_eval) {
+      xs.push_back(r.centreline_deflection_m[i]);
+      ys.push_back(r.force_N[i]);
+    }
+    if (r.indenter_displacement_m[i] <= d_eval) {
+      xi.push_back(r.indenter_displacement_m[i]);
+      yi.push_back(r.force_N[i]);
+    }
+    if (r.centreline_deflection_m[i] >= 0.1 * d_eval && r.centreline_deflection_m[i] <= d_eval &&
+        r.bond_energy_J[i] > 0)
+      r.kinetic_energy_ratio = std::max(r.kinetic_energy_ratio, r.kinetic_energy_J[i] / r.bond_energy_J[i]);
+  }
+  if (xs.size() < 3)
+    throw std::runtime_error(case_.source + ": fewer than 3 recorded points up to the evaluation deflection; "
+                             "lower [dem.solver] record_every_mm");
+  const LineFit f = fit_line(xs, ys);
+  r.slope_N_per_m = f.slope;
+  r.r_squared = f.r_squared;
+  r.E_eq6_Pa = modulus_eq6(f.slope, case_.rig.span_m, I_eq7);
+  if (xi.size() >= 3) {
+    const LineFit g = fit_line(xi, yi);
+    r.slope_indenter_N_per_m = g.slope;
+    r.r_squared_indenter = g.r_squared;
+    r.E_eq6_indenter_Pa = modulus_eq6(g.slope, case_.rig.span_m, I_eq7);
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (!opt.output_dir.empty()) {
+    make_directories(opt.output_dir);
+    CsvTable t;
+    t.columns = {"time_s", "indenter_displacement_mm", "centreline_deflection_mm", "force_N", "kinetic_energy_J",
+                 "bond_energy_J"};
+    for (std::size_t i = 0; i < r.force_N.size(); ++i)
+      t.rows.push_back({r.time_s[i], 1e3 * r.indenter_displacement_m[i], 1e3 * r.centreline_deflection_m[i],
+                        r.force_N[i], r.kinetic_energy_J[i], r.bond_energy_J[i]});
+    write_csv(opt.output_dir + "/force_displacement.csv", t);
+    nlohmann::json j = r.to_json();
+    j["case"] = case_.source;
+    write_json(opt.output_dir + "/summary.json", j);
+  }
+  return r;
+}
+
+DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions& options) {
+  ThreePointBending rig(c);
+  return rig.run(options);
+}
+
+nlohmann::json DemBendingResult::to_json() const {
+  nlohmann::json j;
+  j["slope_N_per_mm"] = slope_N_per_m * 1e-3;
+  j["E_eq6_GPa"] = E_eq6_Pa * 1e-9;
+  j["r_squared"] = r_squared;
+  j["slope_indenter_N_per_mm"] = slope_indenter_N_per_m * 1e-3;
+  j["E_eq6_indenter_GPa"] = E_eq6_indenter_Pa * 1e-9;
+  j["r_squared_indenter"] = r_squared_indenter;
+  j["span_mm"] = span_m * 1e3;
+  j["bonds_per_interface"] = bonds_per_interface;
+  j["bonds_total"] = bonds_total;
+  j["broken_bonds"] = broken_bonds;
+  j["topology"] = topology;
+  j["bond_pairing"] = bond_pairing;
+  j["dt_s"] = dt_s;
+  j["dt_rayleigh_s"] = dt_rayleigh_s;
+  j["dt_bond_critical_s"] = dt_bond_s;
+  j["omega_bond_translational_rad_per_s"] = omega_bond_translational_rad_per_s;
+  j["omega_bond_rotational_rad_per_s"] = omega_bond_rotational_rad_per_s;
+  j["omega_bond_max_rad_per_s"] = omega_bond_max_rad_per_s;
+  j["steps"] = steps;
+  j["wall_s"] = wall_s;
+  j["kinetic_energy_ratio"] = kinetic_energy_ratio;
+  j["loading_speed_mm_per_s"] = loading_speed_m_per_s * 1e3;
+  j["loading_time_s"] = loading_time_s;
+  j["first_bending_period_s"] = first_bending_period_s;
+  j["density_kg_per_m3"] = density_kg_per_m3;
+  j["unit_volume_mm3"] = unit_volume_m3 * 1e9;
+  j["unit_mass_kg"] = unit_mass_kg;
+  j["predicted_EI_N_m2"] = predicted_EI_N_m2;
+  j["predicted_slope_N_per_mm"] = predicted_slope_N_per_m * 1e-3;
+  j["predicted_E_eq6_GPa"] = predicted_E_eq6_Pa * 1e-9;
+  j["recorded_points"] = force_N.size();
+  return j;
+}
+
+}  // namespace straw::dem

@@ -1,0 +1,45 @@
+// The virtual three-point bending rig (section 2.2, Figs. 3-4): the straw on two flat steel
+// supports of the set contact length whose inner edges are one span apart, an 8 mm steel cylinder
+// indenter at midspan driven down at a set speed, optional gravity.  Records the indenter force,
+// the indenter displacement and the straw's midspan centreline deflection (midspan units' centre
+// minus the mean of the units over the supports), and evaluates Eq. 6-7.
+#pragma once
+
+#include <memory>
+
+#include "dem/dem_bending_test.h"
+#include "dem/model.h"
+#include "dem/straw/straw_builder.h"
+#include "dem/system.h"
+
+namespace straw::dem {
+
+class ThreePointBending {
+ public:
+  explicit ThreePointBending(const DemBendingCase& c);
+
+  System& system() { return system_; }
+  const StrawLayout& layout() const { return layout_; }
+  int indenter_wall() const { return indenter_; }
+  /// Straw centreline deflection at midspan relative to the supports (m, positive downwards),
+  /// without the baseline taken when loading starts.
+  double raw_deflection() const;
+  /// Gravity settling (if any), then the indenter is placed on the straw and set in motion.
+  void start_loading();
+  /// Run to the end, record and evaluate.
+  DemBendingResult run(const RunOptions& options);
+
+ private:
+  void check_blow_up(double work_in) const;
+
+  DemBendingCase case_;
+  System system_;
+  StrawLayout layout_;
+  int indenter_ = -1;
+  std::vector<int> mid_units_, support_units_;
+  double speed_ = 0;
+  double baseline_ = 0;
+  double dt_rayleigh_ = 0, dt_bond_ = 0, w_t_ = 0, w_r_ = 0, w_max_ = 0;
+};
+
+}  // namespace straw::dem

@@ -1,0 +1,40 @@
+#include "network_stiffness.h"
+
+namespace straw::dem {
+
+double NetworkBeam::slope_N_per_m(double L) const {
+  double c = L * L * L / (48.0 * EI_N_m2);
+  if (GA_N > 0) c += L / (4.0 * GA_N);
+  return 1.0 / c;
+}
+
+NetworkBeam network_beam(const System& s, const StrawLayout& layout, double h) {
+  NetworkBeam nb;
+  if (!s.bond_law || layout.unit_x.size() < 2) return nb;
+  const int k = static_cast<int>(layout.unit_x.size()) / 2 - 1;
+  nb.interface = k;
+  const auto& law = *s.bond_law;
+  // Neutral axis: the centroid of the interface's bonds (the straw axis for a symmetric ring).
+  double z0 = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < s.bonds.size(); ++i) {
+    if (s.bonds.tag[i] != k) continue;
+    const Vec3 xa = s.bodies[s.bonds.body_a[i]].x + s.bodies[s.bonds.body_a[i]].rotation() * s.bonds.anchor_a[i];
+    const Vec3 xb = s.bodies[s.bonds.body_b[i]].x + s.bodies[s.bonds.body_b[i]].rotation() * s.bonds.anchor_b[i];
+    z0 += 0.5 * (xa + xb).z();
+    ++n;
+  }
+  if (n == 0) return nb;
+  z0 /= n;
+  for (std::size_t i = 0; i < s.bonds.size(); ++i) {
+    if (s.bonds.tag[i] != k) continue;
+    const Vec3 xa = s.bodies[s.bonds.body_a[i]].x + s.bodies[s.bonds.body_a[i]].rotation() * s.bonds.anchor_a[i];
+    const Vec3 xb = s.bodies[s.bonds.body_b[i]].x + s.bodies[s.bonds.body_b[i]].rotation() * s.bonds.anchor_b[i];
+    const double z = 0.5 * (xa + xb).z() - z0;
+    nb.EI_N_m2 += h * (law.axial_stiffness() * z * z + law.bending_stiffness());
+    nb.GA_N += h * law.shear_stiffness();
+  }
+  return nb;
+}
+
+}  // namespace straw::dem

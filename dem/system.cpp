@@ -1,0 +1,205 @@
+#include "system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace straw::dem {
+
+int System::add_body(const RigidBody& b) {
+  bodies.push_back(b);
+  external_force.push_back(Vec3::Zero());
+  return static_cast<int>(bodies.size()) - 1;
+}
+
+void System::add_sphere(int body, const Vec3& local, double radius) { spheres.push_back({body, local, radius}); }
+
+void System::initialise() {
+  const std::size_t nb = bodies.size();
+  R_.resize(nb);
+  F_.assign(nb, Vec3::Zero());
+  T_.assign(nb, Vec3::Zero());
+  external_force.resize(nb, Vec3::Zero());
+  double r_min = std::numeric_limits<double>::infinity();
+  body_extent_.assign(nb, 0.0);
+  for (const auto& s : spheres) {
+    r_min = std::min(r_min, s.radius);
+    body_extent_[s.body] = std::max(body_extent_[s.body], s.local.norm() + s.radius);
+  }
+  skin_ = std::isfinite(r_min) ? 0.1 * r_min : 0.0;
+  bonded_bodies_.clear();
+  for (std::size_t i = 0; i < bonds.size(); ++i)
+    bonded_bodies_.emplace_back(std::min(bonds.body_a[i], bonds.body_b[i]), std::max(bonds.body_a[i], bonds.body_b[i]));
+  std::sort(bonded_bodies_.begin(), bonded_bodies_.end());
+  bonded_bodies_.erase(std::unique(bonded_bodies_.begin(), bonded_bodies_.end()), bonded_bodies_.end());
+  if (bonds.size() > 0 && !bond_law) throw std::logic_error("System: bonds without a bond law");
+  if (!(dt > 0)) throw std::logic_error("System: time step not set");
+  rebuild_candidates();
+  initialised_ = true;
+}
+
+Vec3 System::sphere_position(int s) const {
+  const Sphere& sp = spheres[s];
+  return bodies[sp.body].x + bodies[sp.body].rotation() * sp.local;
+}
+
+bool System::candidates_stale() const {
+  double moved = 0;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const double angle = bodies[i].q.angularDistance(ref_q_[i]);
+    moved = std::max(moved, (bodies[i].x - ref_x_[i]).norm() + angle * body_extent_[i]);
+  }
+  double wall_moved = 0;
+  for (std::size_t w = 0; w < walls.size(); ++w) wall_moved = std::max(wall_moved, (walls[w].origin - ref_wall_[w]).norm());
+  // Two spheres may approach each other by 2 x moved; a sphere and a wall by moved + wall_moved.
+  return 2 * moved + wall_moved >= skin_;
+}
+
+template <class Key>
+static void carry_history(const std::vector<Key>& old_keys, const std::vector<Vec3>& old_hist,
+                          const std::vector<Key>& new_keys, std::vector<Vec3>& new_hist) {
+  new_hist.assign(new_keys.size(), Vec3::Zero());
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < new_keys.size(); ++i) {
+    while (j < old_keys.size() && old_keys[j] < new_keys[i]) ++j;
+    if (j < old_keys.size() && old_keys[j] == new_keys[i]) new_hist[i] = old_hist[j];
+  }
+}
+
+void System::rebuild_candidates() {
+  ref_x_.resize(bodies.size());
+  ref_q_.resize(bodies.size());
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    ref_x_[i] = bodies[i].x;
+    ref_q_[i] = bodies[i].q;
+  }
+  ref_wall_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) ref_wall_[w] = walls[w].origin;
+
+  const int ns = static_cast<int>(spheres.size());
+  scratch_x_.resize(ns);
+  scratch_r_.resize(ns);
+  for (int s = 0; s < ns; ++s) {
+    scratch_x_[s] = sphere_position(s);
+    scratch_r_[s] = spheres[s].radius;
+  }
+  std::vector<std::pair<int, int>> wc;
+  if (sphere_wall)
+    for (int s = 0; s < ns; ++s)
+      for (int w = 0; w < static_cast<int>(walls.size()); ++w)
+        if (walls[w].contact(scratch_x_[s], scratch_r_[s] + skin_)) wc.emplace_back(s, w);
+  std::vector<Vec3> wh;
+  carry_history(wall_candidates_, wall_history_, wc, wh);
+  wall_candidates_ = std::move(wc);
+  wall_history_ = std::move(wh);
+
+  if (sphere_sphere) {
+    std::vector<std::pair<int, int>> pc;
+    auto accept = [&](int i, int j) {
+      const int a = spheres[i].body, b = spheres[j].body;
+      if (a == b) return false;
+      if (skip_bonded_pairs && std::binary_search(bonded_bodies_.begin(), bonded_bodies_.end(),
+                                                  std::make_pair(std::min(a, b), std::max(a, b))))
+        return false;
+      return true;
+    };
+    double r_max = 0;
+    for (double r : scratch_r_) r_max = std::max(r_max, r);
+    cells_.find_pairs(scratch_x_, scratch_r_, skin_, 3.0 * r_max, accept, pc);  // cells: 3 radii
+    std::vector<Vec3> ph;
+    carry_history(pair_candidates_, pair_history_, pc, ph);
+    pair_candidates_ = std::move(pc);
+    pair_history_ = std::move(ph);
+  }
+}
+
+void System::wall_forces() {
+  n_wall_contacts_ = 0;
+  for (auto& w : walls) w.force.setZero();
+  for (std::size_t k = 0; k < wall_candidates_.size(); ++k) {
+    const auto [s, wi] = wall_candidates_[k];
+    const Sphere& sp = spheres[s];
+    const RigidBody& b = bodies[sp.body];
+    const Vec3 c = b.x + R_[sp.body] * sp.local;
+    Wall& w = walls[wi];
+    const auto ct = w.contact(c, sp.radius);
+    if (!ct) {
+      wall_history_[k].setZero();
+      continue;
+    }
+    ++n_wall_contacts_;
+    const double Rs = std::isinf(ct->wall_radius) ? sp.radius
+                                                  : sp.radius * ct->wall_radius / (sp.radius + ct->wall_radius);
+    const Vec3 cp = c - (sp.radius - 0.5 * ct->overlap) * ct->normal;
+    const Vec3 arm = cp - b.x;
+    const Vec3 v_rel = b.v + b.w.cross(arm) - w.velocity;
+    const ContactForce f = sphere_wall->compute(ct->overlap, ct->normal, v_rel, b.w, Rs, b.mass, sp.radius, dt,
+                                                wall_history_[k]);
+    F_[sp.body] += f.force;
+    T_[sp.body] += arm.cross(f.force) + f.rolling_torque;
+    w.force -= f.force;
+  }
+}
+
+void System::sphere_forces() {
+  n_sphere_contacts_ = 0;
+  for (std::size_t k = 0; k < pair_candidates_.size(); ++k) {
+    const auto [i, j] = pair_candidates_[k];
+    const Sphere& si = spheres[i];
+    const Sphere& sj = spheres[j];
+    const RigidBody& a = bodies[si.body];
+    const RigidBody& b = bodies[sj.body];
+    const Vec3 ci = a.x + R_[si.body] * si.local, cj = b.x + R_[sj.body] * sj.local;
+    const Vec3 d = ci - cj;
+    const double dist = d.norm();
+    const double overlap = si.radius + sj.radius - dist;
+    if (overlap <= 0 || dist <= 0) {
+      pair_history_[k].setZero();
+      continue;
+    }
+    ++n_sphere_contacts_;
+    const Vec3 n = d / dist;  // from j towards i
+    const Vec3 cp = cj + (sj.radius - 0.5 * overlap) * n;
+    const Vec3 arm_a = cp - a.x, arm_b = cp - b.x;
+    const Vec3 v_rel = (a.v + a.w.cross(arm_a)) - (b.v + b.w.cross(arm_b));
+    const double Rs = si.radius * sj.radius / (si.radius + sj.radius);
+    const double ms = a.mass * b.mass / (a.mass + b.mass);
+    const ContactForce f = sphere_sphere->compute(overlap, n, v_rel, a.w - b.w, Rs, ms, si.radius, dt, pair_history_[k]);
+    F_[si.body] += f.force;
+    T_[si.body] += arm_a.cross(f.force) + f.rolling_torque;
+    F_[sj.body] -= f.force;
+    T_[sj.body] -= arm_b.cross(f.force) + f.rolling_torque;
+  }
+}
+
+void System::step() {
+  if (!initialised_) throw std::logic_error("System::step before initialise()");
+  if (candidates_stale()) rebuild_candidates();
+  const std::size_t nb = bodies.size();
+  for (std::size_t i = 0; i < nb; ++i) {
+    R_[i] = bodies[i].rotation();
+    F_[i] = bodies[i].mass * gravity + external_force[i];
+    T_[i].setZero();
+  }
+  if (bonds.size() > 0) broken_bonds += update_bonds(bonds, *bond_law, bodies, R_, dt, F_, T_);
+  if (sphere_wall) wall_forces();
+  if (sphere_sphere) sphere_forces();
+  for (std::size_t i = 0; i < nb; ++i) {
+    if (local_damping > 0) apply_local_damping(bodies[i], local_damping, F_[i], T_[i]);
+    advance(bodies[i], F_[i], T_[i], dt);
+  }
+  for (auto& w : walls) w.origin += dt * w.velocity;
+  time += dt;
+  ++step_count;
+}
+
+double System::kinetic_energy() const {
+  double e = 0;
+  for (const auto& b : bodies) e += b.kinetic_energy();
+  return e;
+}
+
+double System::bond_energy() const { return bond_law ? bond_strain_energy(bonds, *bond_law) : 0.0; }
+
+}  // namespace straw::dem

@@ -1,0 +1,87 @@
+// The DEM system: rigid bodies carrying spheres, parallel bonds between bodies, analytic walls,
+// Hertz-Mindlin contacts (sphere-wall, and optionally sphere-sphere between different bodies),
+// gravity and Cundall local damping, advanced by the leapfrog of bodies/rigid_body.h.
+//
+// One step: forces at x(t) from bonds and contacts, then v(t+dt/2), x(t+dt).  Contact candidates
+// are kept in Verlet lists (distance < r + skin), rebuilt when the bodies or walls have moved more
+// than the skin; sphere-sphere candidates come from the linked cells.  No globals: each System is
+// independent, so many run in parallel threads; the order of every sum is fixed (deterministic).
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "dem/bodies/rigid_body.h"
+#include "dem/bond/parallel_bond.h"
+#include "dem/contact/hertz_mindlin.h"
+#include "dem/neighbors/linked_cells.h"
+#include "dem/walls/walls.h"
+
+namespace straw::dem {
+
+struct Sphere {
+  int body;
+  Vec3 local;  // centre in the body frame
+  double radius;
+};
+
+class System {
+ public:
+  std::vector<RigidBody> bodies;
+  std::vector<Vec3> external_force;  // per body, constant applied loads (tests)
+  std::vector<Sphere> spheres;
+  BondSet bonds;
+  std::optional<ParallelBondLaw> bond_law;
+  std::vector<Wall> walls;
+  std::optional<HertzMindlin> sphere_wall;    // contact law sphere-wall
+  std::optional<HertzMindlin> sphere_sphere;  // contact law between spheres of different bodies
+  bool skip_bonded_pairs = true;  // no sphere-sphere contact between bodies joined by a bond
+
+  double dt = 0;
+  Vec3 gravity = Vec3::Zero();
+  double local_damping = 0;
+  double time = 0;
+  long step_count = 0;
+  int broken_bonds = 0;
+
+  int add_body(const RigidBody& b);
+  void add_sphere(int body, const Vec3& local, double radius);
+  /// Call after building and before the first step (sizes the work arrays).
+  void initialise();
+  void step();
+
+  double kinetic_energy() const;
+  double bond_energy() const;
+  Vec3 sphere_position(int s) const;
+  /// Contacts evaluated in the last step (sphere-wall, sphere-sphere).
+  int wall_contacts() const { return n_wall_contacts_; }
+  int sphere_contacts() const { return n_sphere_contacts_; }
+  const std::vector<Vec3>& last_forces() const { return F_; }
+
+ private:
+  void rebuild_candidates();
+  bool candidates_stale() const;
+  void wall_forces();
+  void sphere_forces();
+
+  std::vector<Mat3> R_;
+  std::vector<Vec3> F_, T_;
+  double skin_ = 0;
+  std::vector<Vec3> ref_x_;
+  std::vector<Quat> ref_q_;
+  std::vector<double> body_extent_;
+  std::vector<Vec3> ref_wall_;
+  std::vector<std::pair<int, int>> wall_candidates_;  // (sphere, wall), sorted
+  std::vector<Vec3> wall_history_;                    // aligned with wall_candidates_
+  std::vector<std::pair<int, int>> pair_candidates_;  // (sphere, sphere), sorted
+  std::vector<Vec3> pair_history_;
+  std::vector<std::pair<int, int>> bonded_bodies_;    // sorted (a < b)
+  LinkedCells cells_;
+  std::vector<Vec3> scratch_x_;
+  std::vector<double> scratch_r_;
+  int n_wall_contacts_ = 0, n_sphere_contacts_ = 0;
+  bool initialised_ = false;
+};
+
+}  // namespace straw::dem
