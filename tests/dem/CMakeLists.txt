@@ -1,0 +1,9 @@
+straw_add_test(test_dem_physics
+  SOURCES test_contact.cpp test_bond.cpp test_chain.cpp test_bodies.cpp
+  LIBS straw_dem LABELS quick)
+straw_add_test(test_dem_case
+  SOURCES test_case.cpp
+  LIBS straw_dem LABELS quick)
+straw_add_test(test_dem_paper
+  SOURCES test_paper.cpp
+  LIBS straw_dem LABELS slow)

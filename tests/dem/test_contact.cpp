@@ -1,0 +1,88 @@
+// Hertz-Mindlin: normal force against the closed form, restitution of a bounce, Mindlin stiffness.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem/system.h"
+
+using namespace straw::dem;
+
+namespace {
+const ElasticMaterial straw_mat{1e6, 0.4}, steel{10e9, 0.3};
+
+/// One free sphere above a plane z = 0, moving down at v0; returns the rebound speed ratio.
+double bounce(double e, double v0, double r = 1e-3, double rho = 215) {
+  System s;
+  RigidBody b;
+  b.mass = rho * 4.0 / 3.0 * M_PI * r * r * r;
+  b.principal_inertia = Vec3::Constant(0.4 * b.mass * r * r);
+  b.x = Vec3(0, 0, r * 1.0001);
+  b.v = Vec3(0, 0, -v0);
+  const int id = s.add_body(b);
+  s.add_sphere(id, Vec3::Zero(), r);
+  s.walls.push_back(Wall::plane("floor", Vec3::Zero(), Vec3::UnitZ()));
+  s.sphere_wall.emplace(straw_mat, steel, InteractionParameters{e, 0.0, 0.0});
+  // Contact duration ~ 3 (m^2 / (R E*^2 v0))^(1/5); resolve it with ~2000 steps.
+  const double Es = s.sphere_wall->effective_youngs_modulus();
+  const double tc = 2.87 * std::pow(b.mass * b.mass / (r * Es * Es * v0), 0.2);
+  s.dt = tc / 2000;
+  s.initialise();
+  bool touched = false;
+  for (int i = 0; i < 200000; ++i) {
+    s.step();
+    if (s.wall_contacts() > 0) touched = true;
+    if (touched && s.wall_contacts() == 0 && s.bodies[0].v.z() > 0) break;
+  }
+  EXPECT_TRUE(touched);
+  return s.bodies[0].v.z() / v0;
+}
+}  // namespace
+
+TEST(HertzMindlin, NormalForceMatchesHertz) {
+  HertzMindlin hm(straw_mat, steel, {0.2, 0.8, 0.0});
+  const double Es = 1.0 / ((1 - 0.16) / straw_mat.youngs_modulus() + (1 - 0.09) / steel.youngs_modulus());
+  const double R = 1e-3;
+  for (double d : {1e-6, 1e-5, 1e-4, 3e-4}) {
+    Vec3 xi = Vec3::Zero();
+    const ContactForce f = hm.compute(d, Vec3::UnitZ(), Vec3::Zero(), Vec3::Zero(), R, 1e-6, R, 1e-7, xi);
+    const double expected = 4.0 / 3.0 * Es * std::sqrt(R) * std::pow(d, 1.5);
+    EXPECT_NEAR(f.normal_force, expected, 1e-12 * expected) << d;
+    EXPECT_NEAR(f.force.z(), expected, 1e-12 * expected);
+  }
+}
+
+TEST(HertzMindlin, RestitutionOfABounceWithinOnePercent) {
+  for (double e : {0.2, 0.5, 0.9}) {
+    const double measured = bounce(e, 0.1);
+    EXPECT_NEAR(measured, e, 0.01 * e) << "set e = " << e;
+  }
+}
+
+TEST(HertzMindlin, RestitutionIndependentOfImpactSpeed) {
+  EXPECT_NEAR(bounce(0.2, 0.01), bounce(0.2, 1.0), 0.01 * 0.2);
+}
+
+TEST(HertzMindlin, MindlinTangentialStiffness) {
+  HertzMindlin hm(straw_mat, steel, {1.0, 0.8, 0.0});  // e = 1: no damping
+  const double Gs = 1.0 / ((2 - 0.4) / 1e6 + (2 - 0.3) / 10e9);
+  const double R = 1e-3, d = 1e-4, dt = 1e-6;
+  Vec3 xi = Vec3::Zero();
+  // Slide the contact point by 10 x 1e-8 m along x at a fixed overlap: small, below the Coulomb limit.
+  ContactForce f;
+  for (int i = 0; i < 10; ++i) f = hm.compute(d, Vec3::UnitZ(), Vec3(1e-2, 0, 0), Vec3::Zero(), R, 1e-6, R, dt, xi);
+  const double St = 8 * Gs * std::sqrt(R * d);
+  EXPECT_NEAR(hm.tangential_stiffness(d, R), St, 1e-12 * St);
+  const double damping_free = -St * 1e-7;  // e = 1: F_t = -S_t xi
+  EXPECT_NEAR(f.force.x(), damping_free, 1e-9 * std::abs(damping_free));
+  // Beyond the limit: Coulomb.
+  for (int i = 0; i < 100000; ++i) f = hm.compute(d, Vec3::UnitZ(), Vec3(1e-2, 0, 0), Vec3::Zero(), R, 1e-6, R, dt, xi);
+  EXPECT_NEAR(std::abs(f.force.x()), 0.8 * f.normal_force, 1e-12);
+}
+
+TEST(HertzMindlin, RollingFrictionTorque) {
+  HertzMindlin hm(straw_mat, steel, {1.0, 0.8, 0.01});
+  Vec3 xi = Vec3::Zero();
+  const ContactForce f = hm.compute(1e-4, Vec3::UnitZ(), Vec3::Zero(), Vec3(0, 3.0, 0), 1e-3, 1e-6, 1e-3, 1e-7, xi);
+  EXPECT_NEAR(f.rolling_torque.y(), -0.01 * f.normal_force * 1e-3, 1e-15);
+  EXPECT_NEAR(f.rolling_torque.x(), 0.0, 1e-20);
+}
