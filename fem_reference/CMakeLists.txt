@@ -2,9 +2,19 @@
 add_library(straw_beam beam/beam_theory.cpp)
 target_compile_options(straw_beam PRIVATE ${STRAW_WARNINGS})
 
-# The deal.II finite-element tube (issue: fem_reference).  Kept in few translation units:
-# each deal.II source file takes 30-50 s to compile.
+# The deal.II finite-element tube (issue: fem_reference).
 if(STRAW_WITH_FEM)
-  add_library(straw_fem cli.cpp)
-  target_link_libraries(straw_fem PUBLIC straw_case straw_beam CLI11::CLI11)
+  # Every deal.II translation unit, and nothing else: each takes 30-50 s to compile.  deal.II's
+  # flags (C++17 among them) stay on this target: DEAL_II_SETUP_TARGET makes them PUBLIC, so the
+  # interface options are cleared again; dependents see only the C++17-clean public headers.
+  add_library(straw_fem_dealii STATIC tube/tube_bending.cpp beam/timoshenko_fe.cpp)
+  DEAL_II_SETUP_TARGET(straw_fem_dealii)
+  target_link_libraries(straw_fem_dealii straw_case straw_beam)  # plain signature, as the macro
+  set_target_properties(straw_fem_dealii PROPERTIES CXX_STANDARD 17 INTERFACE_COMPILE_OPTIONS "")
+
+  # Case reading, results, convergence studies and the CLI: plain C++20, no deal.II headers.
+  add_library(straw_fem cli.cpp tube/tube_case.cpp convergence.cpp tube_convergence.cpp)
+  target_link_libraries(straw_fem PUBLIC straw_case straw_beam straw_fem_dealii CLI11::CLI11
+                        Eigen3::Eigen)
+  target_compile_options(straw_fem PRIVATE ${STRAW_WARNINGS})
 endif()

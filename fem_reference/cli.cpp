@@ -1,4 +1,252 @@
+// `straw fem`, `straw beam` and `straw bench fem`.  No deal.II in here: the FE model is reached
+// through fem_reference/tube_bending.h only.  Under `mpirun -np N straw fem ...` every rank runs the
+// command; rank 0 prints and writes the files.
 #include "cli.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "bending_test.h"
+#include "fem_reference/beam/beam_theory.h"
+#include "fem_reference/beam/timoshenko_fe.h"
+#include "fem_reference/tube_bending.h"
+#include "fem_reference/tube_convergence.h"
+#include "plot.h"
+#include "results.h"
+
 namespace straw::fem {
-void register_commands(CLI::App& /*app*/, CLI::App& /*bench*/) {}
+
+namespace {
+
+constexpr double g_m_per_s2 = 9.80665;
+
+std::string fmt(double v, int precision = 6) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+Plot convergence_plot(const TubeSequence& h, const TubeSequence& p) {
+  Plot plot;
+  plot.title = "FE tube: slope error against the Richardson extrapolation";
+  plot.x_label = "unknowns";
+  plot.y_label = "relative error of the slope";
+  plot.log_x = plot.log_y = true;
+  for (const TubeSequence* s : {&h, &p}) {
+    const CsvTable t = s->to_csv();
+    for (int col : {6, 7}) {
+      PlotSeries ser;
+      ser.label = s->kind + "-sequence, " + (col == 6 ? "section-averaged" : "load point");
+      ser.style = "linespoints";
+      // The finest run's error against its own extrapolation is the GCI's scale, not zero:
+      // leave out exact zeros (log axes).
+      for (const auto& row : t.rows)
+        if (row[col] > 0) {
+          ser.x.push_back(row[2]);
+          ser.y.push_back(row[col]);
+        }
+      if (!ser.x.empty()) plot.series.push_back(ser);
+    }
+  }
+  return plot;
+}
+
+void run_fem(const std::string& case_path, const std::string& out, bool convergence,
+             bool verbose) {
+  const TubeCase c = load_tube_case(case_path);
+  const bool root = mpi_rank() == 0;
+  if (root) make_directories(out);
+  nlohmann::json summary;
+  if (!convergence) {
+    TubeOptions o;
+    o.vtu_dir = out;
+    o.verbose = verbose;
+    const TubeResult r = run_tube_bending(c, o);
+    summary = r.to_json();
+  } else {
+    const TubeSequence h = run_h_sequence(c, c.fem.h_refinements, out, verbose);
+    const TubeSequence p = run_p_sequence(c, c.fem.p_degrees, "", verbose);
+    TubeResult fine = h.runs.back();
+    fine.gci = h.gci();
+    summary = fine.to_json();
+    summary["convergence"] = {{"h", h.to_json()}, {"p", p.to_json()}};
+    summary["slope_beam_extrapolated_N_per_mm"] = h.beam.extrapolated * 1e-3;
+    summary["slope_load_extrapolated_N_per_mm"] = h.load.extrapolated * 1e-3;
+    if (root) {
+      write_csv(out + "/convergence_h.csv", h.to_csv());
+      write_csv(out + "/convergence_p.csv", p.to_csv());
+      write_plot(out + "/convergence.svg", convergence_plot(h, p));
+    }
+  }
+  summary["case_file"] = case_path;
+  summary["case_name"] = c.name;
+  summary["vtu"] = "tube_0000.pvtu";
+  if (root) {
+    write_json(out + "/summary.json", summary);
+    std::cout << summary.dump(2) << "\n";
+  }
+}
+
+void run_beam(const std::string& case_path, const std::string& json_out) {
+  const TubeCase c = load_tube_case(case_path);
+  const beam::TubeSection s{c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
+  const beam::BeamMaterial m{c.material.E_L_Pa, c.material.G_LT_Pa, c.material.nu_LT};
+  const double L = c.rig.span_m, a = (c.specimen.length_m - L) / 2.0;
+  const double k = beam::cowper_shear_coefficient(s, m.poisson_ratio);
+  const double c_eb = beam::euler_bernoulli_compliance(L, s, m);
+  const double c_t = beam::timoshenko_compliance(L, s, m);
+  const double I = annulus_second_moment(s.outer_diameter_m, s.wall_thickness_m);
+  const double q = c.specimen.mass_per_length_kg_per_m * g_m_per_s2;
+  const beam::TimoshenkoBeam b{L, a, m.axial_modulus_Pa * s.second_moment(),
+                               k * m.shear_modulus_Pa * s.area()};
+  const beam::TimoshenkoFeResult fe = beam::solve_timoshenko_fe(b, 1.0, 0.0);
+  nlohmann::json j = {
+      {"span_mm", L * 1e3},
+      {"overhang_mm", a * 1e3},
+      {"I_mm4", I * 1e12},
+      {"area_mm2", s.area() * 1e6},
+      {"cowper_k", k},
+      {"E_L_GPa", m.axial_modulus_Pa * 1e-9},
+      {"G_LT_GPa", m.shear_modulus_Pa * 1e-9},
+      {"slope_euler_bernoulli_N_per_mm", 1e-3 / c_eb},
+      {"slope_timoshenko_N_per_mm", 1e-3 / c_t},
+      {"slope_timoshenko_fe_N_per_mm", 1e-3 / fe.midspan_deflection_m},
+      {"shear_share_of_compliance", (c_t - c_eb) / c_t},
+      {"E_eq6_timoshenko_GPa", 1e-9 * modulus_eq6(1.0 / c_t, L, I)},
+      {"force_at_evaluation_timoshenko_N", c.evaluation.deflection_m / c_t},
+      {"self_weight_line_load_N_per_m", q},
+      {"self_weight_deflection_euler_bernoulli_mm",
+       1e3 * beam::euler_bernoulli_uniform_load_deflection(L, a, q, s, m)},
+      {"self_weight_deflection_timoshenko_mm",
+       1e3 * beam::timoshenko_uniform_load_deflection(L, a, q, s, m)}};
+  std::cout << "beam theory of " << case_path << " (span " << fmt(L * 1e3) << " mm, overhangs "
+            << fmt(a * 1e3) << " mm)\n";
+  for (const auto& [key, v] : j.items()) std::cout << "  " << key << " = " << v << "\n";
+  if (!json_out.empty()) write_json(json_out, j);
+}
+
+void run_bench(const std::string& case_path, const std::string& out, double max_dofs,
+               bool verbose) {
+  const TubeCase c = load_tube_case(case_path);
+  const bool root = mpi_rank() == 0;
+  if (root && !out.empty()) make_directories(out);
+  nlohmann::json report;
+
+  // 1. The paper tube converged: the case's h-sequence, timed as a whole.
+  const auto t0 = std::chrono::steady_clock::now();
+  const TubeSequence h = run_h_sequence(c, c.fem.h_refinements, "", verbose);
+  const double t_gci = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report["gci_study"] = h.to_json();
+  report["gci_study"]["total_wall_s"] = t_gci;
+  report["gci_study"]["mpi_ranks"] = mpi_size();
+  if (root)
+    std::cout << "bench fem: paper tube h-sequence " << h.runs.front().dofs << " .. "
+              << h.runs.back().dofs << " dofs: slope_beam " << fmt(h.runs.back().slope_beam_N_per_m * 1e-3)
+              << " N/mm (GCI " << fmt(100 * h.beam.gci_fine, 3) << " %), slope_load "
+              << fmt(h.runs.back().slope_load_N_per_m * 1e-3) << " N/mm (GCI "
+              << fmt(100 * h.load.gci_fine, 3) << " %), " << fmt(t_gci, 3) << " s on "
+              << mpi_size() << " rank(s)\n";
+
+  // 2. Time and memory against unknowns, CG + ML AMG with the rigid-body modes.
+  CsvTable t;
+  t.columns = {"dofs", "cells", "wall_s", "assemble_s", "solve_s", "cg_iterations",
+               "memory_peak_MB", "mpi_ranks"};
+  double last_dofs = 0;
+  for (unsigned ref = 0; ref <= 4 && last_dofs < max_dofs; ++ref)
+    for (unsigned scale : {2u, 3u}) {  // cells_around 16 or 24 (x 1.5), axial cells alike
+      if (last_dofs >= max_dofs) break;
+      TubeCase ci = c;
+      ci.fem.solver = SolverKind::cg_amg;
+      ci.fem.solver_tolerance = 1e-10;
+      ci.fem.refinement = ref;
+      ci.fem.cells_around = 8 * scale;
+      ci.fem.axial_cell_m = c.fem.axial_cell_m * 2.0 / scale;
+      TubeOptions o;
+      o.verbose = verbose;
+      const TubeResult r = run_tube_bending(ci, o);
+      last_dofs = static_cast<double>(r.dofs);
+      t.rows.push_back({double(r.dofs), double(r.cells), r.wall_s, r.assemble_s, r.solve_s,
+                        double(r.solver_iterations), r.memory_peak_MB, double(r.mpi_ranks)});
+      if (root)
+        std::cout << "bench fem: " << r.dofs << " dofs: " << fmt(r.wall_s, 4) << " s (assemble "
+                  << fmt(r.assemble_s, 3) << " s, solve " << fmt(r.solve_s, 3) << " s, "
+                  << r.solver_iterations << " CG iterations), peak memory "
+                  << fmt(r.memory_peak_MB, 4) << " MB per rank" << std::endl;
+    }
+  report["scaling"] = nlohmann::json::array();
+  for (const auto& row : t.rows) {
+    nlohmann::json r;
+    for (std::size_t i = 0; i < t.columns.size(); ++i) r[t.columns[i]] = row[i];
+    report["scaling"].push_back(r);
+  }
+  if (root && !out.empty()) {
+    write_json(out + "/bench_fem.json", report);
+    write_csv(out + "/bench_fem_scaling.csv", t);
+    Plot p;
+    p.title = "FE tube, CG + ML AMG: time and memory against unknowns";
+    p.x_label = "unknowns";
+    p.y_label = "wall time (s) / peak memory (GB)";
+    p.log_x = p.log_y = true;
+    PlotSeries time, mem, lin;
+    time.label = "wall time (s)";
+    mem.label = "peak memory per rank (GB)";
+    lin.label = "linear in unknowns";
+    for (const auto& row : t.rows) {
+      time.x.push_back(row[0]);
+      time.y.push_back(row[2]);
+      mem.x.push_back(row[0]);
+      mem.y.push_back(row[6] / 1024.0);
+      lin.x.push_back(row[0]);
+      lin.y.push_back(t.rows.back()[2] * row[0] / t.rows.back()[0]);
+    }
+    time.style = mem.style = "linespoints";
+    p.series = {time, mem, lin};
+    write_plot(out + "/bench_fem_scaling.svg", p);
+  }
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app, CLI::App& bench) {
+  {
+    auto* cmd = app.add_subcommand("fem", "Finite-element (deal.II) hollow-tube reference");
+    auto case_path = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto convergence = std::make_shared<bool>(false);
+    auto verbose = std::make_shared<bool>(false);
+    cmd->add_option("case", *case_path, "case file (TOML)")->required();
+    cmd->add_option("--out", *out, "output folder (summary.json, VTU)")->required();
+    cmd->add_flag("--convergence", *convergence,
+                  "run the h- and p-sequences of [fem.convergence]; GCI, table and plot");
+    cmd->add_flag("-v,--verbose", *verbose, "print each solve");
+    cmd->callback([=] { run_fem(*case_path, *out, *convergence, *verbose); });
+  }
+  {
+    auto* cmd = app.add_subcommand("beam", "Closed-form beam theory (Euler-Bernoulli, Timoshenko)");
+    auto case_path = std::make_shared<std::string>();
+    auto json = std::make_shared<std::string>();
+    cmd->add_option("case", *case_path, "case file (TOML)")->required();
+    cmd->add_option("--json", *json, "also write the values to this JSON file");
+    cmd->callback([=] { run_beam(*case_path, *json); });
+  }
+  {
+    auto* cmd = bench.add_subcommand("fem", "FE tube: converged slope (GCI) and scaling with unknowns");
+    auto case_path = std::make_shared<std::string>("cases/paper/fe_tube.toml");
+    auto out = std::make_shared<std::string>();
+    auto max_dofs = std::make_shared<double>(1e6);
+    auto verbose = std::make_shared<bool>(false);
+    cmd->add_option("--case", *case_path, "case file")->capture_default_str();
+    cmd->add_option("--out", *out, "write bench_fem.json, CSV and SVG here");
+    cmd->add_option("--max-dofs", *max_dofs, "stop the scaling series beyond this many unknowns")
+        ->capture_default_str();
+    cmd->add_flag("-v,--verbose", *verbose, "print each solve");
+    cmd->callback([=] { run_bench(*case_path, *out, *max_dofs, *verbose); });
+  }
+}
+
 }  // namespace straw::fem

@@ -41,4 +41,16 @@ double timoshenko_compliance(double L, const TubeSection& s, const BeamMaterial&
                           s.area());
 }
 
+double euler_bernoulli_uniform_load_deflection(double L, double a, double q, const TubeSection& s,
+                                               const BeamMaterial& m) {
+  const double EI = m.axial_modulus_Pa * s.second_moment();
+  return q * (5.0 * L * L * L * L / 384.0 - a * a * L * L / 16.0) / EI;
+}
+
+double timoshenko_uniform_load_deflection(double L, double a, double q, const TubeSection& s,
+                                          const BeamMaterial& m) {
+  const double kGA = cowper_shear_coefficient(s, m.poisson_ratio) * m.shear_modulus_Pa * s.area();
+  return euler_bernoulli_uniform_load_deflection(L, a, q, s, m) + q * L * L / (8.0 * kGA);
+}
+
 }  // namespace straw::beam

@@ -34,4 +34,13 @@ double shear_compliance(double span_m, double shear_coefficient, double G, doubl
 double euler_bernoulli_compliance(double span_m, const TubeSection& s, const BeamMaterial& m);
 double timoshenko_compliance(double span_m, const TubeSection& s, const BeamMaterial& m);
 
+/// Midspan deflection (m, relative to the supports) under a uniform line load q (N/m, self-weight
+/// q = m g) on a beam of span L with overhangs a beyond each support.  The overhangs hog the span:
+/// bending part q (5 L^4 / 384 - a^2 L^2 / 16) / (E I); the shear force in the span does not depend
+/// on a, so the shear part is q L^2 / (8 k G A).
+double euler_bernoulli_uniform_load_deflection(double span_m, double overhang_m, double q_N_per_m,
+                                               const TubeSection& s, const BeamMaterial& m);
+double timoshenko_uniform_load_deflection(double span_m, double overhang_m, double q_N_per_m,
+                                          const TubeSection& s, const BeamMaterial& m);
+
 }  // namespace straw::beam
