@@ -132,6 +132,7 @@ nlohmann::json run_sensitivity(const PipelineOptions& o) {
     }
     p.series.push_back(ser);
     write_plot(stem + ".svg", p);
+    write_plot(stem + ".png", p);
     double lo = 1e300, hi = -1e300;
     for (double y : ser.y) lo = std::min(lo, y), hi = std::max(hi, y);
     panels.push_back({{"factor", fac.symbol}, {"csv", stem + ".csv"}, {"svg", stem + ".svg"},
@@ -246,7 +247,7 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
     p.title = "Solutions of E = " + fmt(target) + " GPa (fitted surface)";
     p.x_label = s.factors[1].symbol + " (" + s.factors[1].unit + ")";
     p.y_label = s.factors[0].symbol + " (" + s.factors[0].unit + ")";
-    p.log_x = s.factors[1].log_axis;
+    // Linear axis: the design (and so the fitted surface) is linear in the coded factors.
     for (double c3 : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
       for (int branch = 0; branch < 2; ++branch) {
         PlotSeries ser;
@@ -271,6 +272,7 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
       }
     }
     write_plot(o.out_dir + "/solution_surface.svg", p);
+    write_plot(o.out_dir + "/solution_surface.png", p);
     result["solution_surface"]["svg"] = o.out_dir + "/solution_surface.svg";
   }
 
