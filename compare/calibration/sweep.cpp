@@ -123,6 +123,8 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
     pending.push_back(static_cast<int>(i));
   }
   out.reused = reused;
+  // Every rank must see the same finished set before any rank writes, so that the partition agrees.
+  if (dist.barrier) dist.barrier();
   std::vector<int> mine;
   for (std::size_t k = 0; k < pending.size(); ++k)
     if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(pending[k]);
