@@ -63,6 +63,15 @@ CalibrationSettings read_calibration(const Table& root) {
     s.factors.push_back(cf);
   }
   if (s.factors.empty()) c.fail("factor", "at least one [[calibration.factor]] is needed");
+  if (c.has("refine_factor")) {
+    const std::string r = c.string("refine_factor");
+    s.refine_factor = -1;
+    for (std::size_t f = 0; f < s.factors.size(); ++f)
+      if (s.factors[f].parameter == r) s.refine_factor = static_cast<int>(f);
+    if (s.refine_factor < 0) c.fail("refine_factor", "'" + r + "' is not one of the [[calibration.factor]] parameters");
+  }
+  s.refine_tolerance = c.number_or("refine_tolerance", s.refine_tolerance, positive);
+  s.refine_max_runs = static_cast<int>(c.integer_or("refine_max_runs", s.refine_max_runs, 0, 100));
   c.finish();
   return s;
 }

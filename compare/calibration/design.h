@@ -40,6 +40,11 @@ struct CalibrationSettings {
   Transform transform;            // applied to E_GPa before fitting Eq. 9
   int surface_samples = 41;       // grid per free coded factor when sampling the solution surface
   std::string pick_rule = "nearest-centre";
+  // Refinement with the model itself (beyond the paper): the factor to adjust, the relative
+  // tolerance on the modulus, and the budget of extra model runs.
+  int refine_factor = 0;  // index into factors
+  double refine_tolerance = 0.005;
+  int refine_max_runs = 8;
 };
 /// Read [calibration] (errors name file, line, key); finish()es the tables it reads.
 CalibrationSettings read_calibration(const Table& root);

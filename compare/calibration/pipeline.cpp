@@ -1,6 +1,14 @@
 #include "pipeline.h"
 
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include <algorithm>
+#include <functional>
+#include <exception>
+#include <limits>
+#include <map>
 
 #include <chrono>
 #include <cmath>
@@ -84,6 +92,120 @@ std::string sci(double v, int d = 4) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*e", d, v);
   return b;
+}
+
+
+// One-factor refinement with model runs (each stored as a sweep run, so a rerun reuses them).
+nlohmann::json refine_with_model(const PipelineOptions& o, const CalibrationSettings& s, const ResponseSurfaceFit& fit,
+                                 const PickedSolution& picked, double E_picked, double target, const RunModel& model) {
+  const int r = s.refine_factor;
+  const int k = static_cast<int>(s.factors.size());
+  const std::string dir = o.out_dir + "/refine";
+  std::map<double, double> evaluated;  // coded u -> model E
+  evaluated[picked.coded(r)] = E_picked;
+  int runs = 0;
+  auto E_at = [&](double u) {
+    if (auto it = evaluated.find(u); it != evaluated.end()) return it->second;
+    if (runs >= s.refine_max_runs) throw std::runtime_error("budget");
+    std::vector<double> actual(picked.actual.data(), picked.actual.data() + k);
+    actual[r] = s.factors[r].coding().actual(u);
+    char id[32];
+    std::snprintf(id, sizeof id, "refine-%02d", ++runs);
+    PipelineOptions ro = o;
+    ro.distribution = Distribution{};
+    SweepOptions so = sweep_options(ro, dir, "refine");
+    so.progress = false;
+    const auto out = run_sweep({{id, run_parameters(s.factors, actual)}}, model, so);
+    const double E = modulus_of(out.results[0], std::string("refinement run ") + id);
+    evaluated[u] = E;
+    return E;
+  };
+  const double tol = s.refine_tolerance;
+  auto converged = [&](double E) { return std::fabs(E / target - 1.0) <= tol; };
+  nlohmann::json j = {{"factor", s.factors[r].column()}, {"tolerance", tol}, {"max_runs", s.refine_max_runs}};
+  double u_best = picked.coded(r), E_best = E_picked;
+  std::string status;
+  try {
+    if (converged(E_picked)) {
+      status = "the picked point is already within tolerance";
+    } else {
+      // Second point: where the regression predicts target^2 / E_picked, i.e. the target corrected
+      // by the model-to-regression ratio seen at the picked point.
+      const double u0 = picked.coded(r);
+      double u1 = E_picked < target ? 1.0 : -1.0;
+      const double aim = target * target / E_picked;
+      if (fit.transform.defined_at(aim)) {
+        const auto roots = roots_along(fit, picked.coded, r, aim);
+        for (double c : roots)
+          if (u1 == (E_picked < target ? 1.0 : -1.0) || std::fabs(c - u0) < std::fabs(u1 - u0)) u1 = c;
+      }
+      auto f = [&](double u) { return std::log(E_at(u) / target); };
+      double a = u0, b = u1;
+      double fa = f(a), fb = f(b);
+      // Widen towards the box edge until the sign changes.
+      while (fa * fb > 0 && std::fabs(b) < 1.0) {
+        const double nb = std::clamp(b + 2.0 * (b - a), -1.0, 1.0);
+        a = b, fa = fb;
+        b = nb, fb = f(b);
+      }
+      for (const auto& [u, E] : evaluated)
+        if (std::fabs(E / target - 1) < std::fabs(E_best / target - 1)) u_best = u, E_best = E;
+      if (fa * fb > 0) {
+        status = "the model does not reach the target along this factor inside the design box";
+      } else if (converged(E_best)) {
+        status = "converged";
+      } else {
+        // GSL calls back through C frames: the callback must not throw, so it parks the
+        // exception (a failed run, or the budget) and returns NaN, which stops the iteration.
+        struct Ctx {
+          std::function<double(double)> f;
+          std::exception_ptr error;
+        } ctx{f, nullptr};
+        gsl_function F{[](double x, void* p) {
+                         auto* c = static_cast<Ctx*>(p);
+                         try {
+                           return c->f(x);
+                         } catch (...) {
+                           c->error = std::current_exception();
+                           return std::numeric_limits<double>::quiet_NaN();
+                         }
+                       },
+                       &ctx};
+        gsl_error_handler_t* old = gsl_set_error_handler_off();
+        gsl_root_fsolver* solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+        gsl_root_fsolver_set(solver, &F, std::min(a, b), std::max(a, b));
+        status = "run budget exhausted";
+        for (int it = 0; it < 100; ++it) {
+          if (gsl_root_fsolver_iterate(solver) != GSL_SUCCESS || ctx.error) break;
+          const double u = gsl_root_fsolver_root(solver);
+          const double E = E_at(u);  // already evaluated by the iteration
+          if (std::fabs(E / target - 1) < std::fabs(E_best / target - 1)) u_best = u, E_best = E;
+          if (converged(E_best)) {
+            status = "converged";
+            break;
+          }
+        }
+        gsl_root_fsolver_free(solver);
+        gsl_set_error_handler(old);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+      }
+    }
+  } catch (const std::runtime_error& e) {
+    if (std::string(e.what()) != "budget") throw;
+    status = "run budget exhausted";
+  }
+  for (const auto& [u, E] : evaluated)
+    if (std::fabs(E / target - 1) < std::fabs(E_best / target - 1)) u_best = u, E_best = E;
+  j["status"] = status;
+  j["extra_model_runs"] = runs;
+  for (int f = 0; f < k; ++f)
+    j["actual"][s.factors[f].column()] = f == r ? s.factors[r].coding().actual(u_best) : picked.actual(f);
+  j["E_GPa"] = E_best;
+  j["relative_error_to_target"] = (E_best - target) / target;
+  nlohmann::json trace = nlohmann::json::array();
+  for (const auto& [u, E] : evaluated) trace.push_back({{s.factors[r].column(), s.factors[r].coding().actual(u)}, {"E_GPa", E}});
+  j["evaluations"] = trace;
+  return j;
 }
 
 }  // namespace
@@ -359,6 +481,11 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
     v["paper"]["paper_reported_E_GPa"] = 1.8548;
     v["paper"]["paper_reported_relative_error"] = (1.8548 - 1.9363) / 1.9363;
     result["validation"] = v;
+
+    // Beyond the paper: correct the regression's error with the model itself, adjusting one
+    // factor (the others at the picked values) by GSL's Brent root finder on ln(E_model / target).
+    if (s.refine_max_runs > 0)
+      result["refined"] = refine_with_model(o, s, fit, picked, v["picked"]["E_GPa"].get<double>(), target, model);
   }
   result["closed_form_route"] = closed_form_route()
                                     ? nlohmann::json{{"status", "validated above as run 'closed-form'"},
@@ -386,6 +513,14 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
             << " GPa, relative error " << fmt(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
             << " %\n";
     txt << "(paper: 1.8548 vs 1.9363 GPa, -4.21 %)\n";
+    if (result.contains("refined")) {
+      const auto& rf = result["refined"];
+      txt << "refined with the model along " << rf["factor"].get<std::string>() << ": " << rf["status"].get<std::string>()
+          << ", " << rf["extra_model_runs"].get<int>() << " extra runs, E = " << fmt(rf["E_GPa"].get<double>())
+          << " GPa, relative error " << fmt(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
+      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it) txt << " " << it.key() << " = " << sci(it->get<double>(), 4);
+      txt << "\n";
+    }
   }
   for (const char* band : {"stem_sd", "mean_ci95"}) {
     const auto& b = result["uncertainty"][band];

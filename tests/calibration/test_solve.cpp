@@ -103,8 +103,19 @@ TEST(Pipeline, CalibrateOnTheSyntheticModelValidatesItsPick) {
   EXPECT_TRUE(fs::exists(o.out_dir + "/solution_surface.csv"));
   EXPECT_TRUE(fs::exists(o.out_dir + "/solution_surface.svg"));
   EXPECT_TRUE(fs::exists(o.out_dir + "/bbd/table4.csv"));
+  // Refinement with the model: within the tolerance, and the model really gives that modulus there.
+  const auto& rf = r["refined"];
+  EXPECT_EQ(rf["status"], "converged");
+  EXPECT_LE(std::fabs(rf["relative_error_to_target"].get<double>()), 0.005);
+  EXPECT_LE(rf["extra_model_runs"].get<int>(), 8);
+  const auto& ra = rf["actual"];
+  EXPECT_DOUBLE_EQ(rf["E_GPa"].get<double>(),
+                   synthetic_modulus_GPa(ra["R_b_mm"].get<double>() * 1e-3, ra["k_nb_N_per_m3"].get<double>(),
+                                         ra["k_tb_N_per_m3"].get<double>()));
+  EXPECT_EQ(ra["k_nb_N_per_m3"], picked["k_nb_N_per_m3"]);
   // Rerunning reuses every stored run.
   const auto again = run_calibrate(o, CalibrateOptions{});
   EXPECT_EQ(again["picked"], r["picked"]);
+  EXPECT_EQ(again["refined"], r["refined"]);
   fs::remove_all(o.out_dir);
 }
