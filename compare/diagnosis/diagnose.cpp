@@ -142,8 +142,9 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
       c.extra_parameters = static_cast<int>(m->size() - current_model->size());
       c.lr = 2.0 * (r.loglik - current.loglik);
       const double df = c.extra_parameters;
-      c.p_value = c.lr > 0 ? gsl_cdf_chisq_Q(c.lr / o.thresholds.lr_scale, df) : 1.0;
-      c.threshold = o.thresholds.lr_scale *
+      const double scale = step == 1 ? o.thresholds.lr_scale : o.thresholds.lr_scale_next;
+      c.p_value = c.lr > 0 ? gsl_cdf_chisq_Q(c.lr / scale, df) : 1.0;
+      c.threshold = scale *
                     gsl_cdf_chisq_Qinv(o.thresholds.alpha / static_cast<double>(candidates.size()), df);
       c.delta_bic = r.bic - current.bic;
       c.rmse_N = r.rmse;

@@ -18,7 +18,11 @@ namespace straw::diagnosis {
 /// what the AR(1) noise model does not capture; they were set on null series (README: calibration).
 struct Thresholds {
   double alpha = 0.01;
-  double lr_scale = 1.0;
+  double lr_scale = 1.0;       // first step: against the baseline (calibrated on null series)
+  double lr_scale_next = 12.0; // later steps: against a model with a mechanism already named,
+                               // calibrated on single-mechanism series (a strong first mechanism
+                               // leaves misspecification, e.g. from geometry measured to 1 %:
+                               // step-2 statistics reached 8.7 x the quantile there)
   double structure_scale = 1.0;
 };
 

@@ -61,7 +61,17 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
         r.worst_rmse_ratio = std::max(r.worst_rmse_ratio, ratio);
         if (!(d.after.rmse < d.before.rmse && d.after.bic < d.before.bic)) ++r.improvement_failures;
       }
+      nlohmann::json cand = nlohmann::json::array();
+      for (const auto& ct : d.candidates)
+        if (ct.step > 0) cand.push_back({{"step", ct.step}, {"id", ct.id}, {"lr", ct.lr}, {"df", ct.extra_parameters},
+                                         {"significant", ct.significant}});
+      double fmax = 0;
+      for (const auto& t : s.tests)
+        for (double f : t.recording.force_N) fmax = std::max(fmax, f);
       r.series.push_back({{"class", r.classes[c]}, {"seed", so.seed}, {"magnitude", syn.truth["magnitude"]},
+                          {"candidates", cand}, {"structure", d.structure_statistic},
+                          {"structure_bins", d.structure_bins},
+                          {"baseline_rmse_percent_of_peak", 100 * d.before.rmse / fmax},
                           {"named", d.missing_physics}, {"rmse_before_N", d.before.rmse},
                           {"rmse_after_N", d.after.rmse}, {"bic_before", d.before.bic},
                           {"bic_after", d.after.bic}, {"seconds", d.seconds}});

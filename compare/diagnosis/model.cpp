@@ -117,7 +117,7 @@ class ShearDeformation : public Mechanism {
            "grows like L (not L^3) and scales with 1/(G A)";
   }
   std::vector<std::vector<double>> starts(const Series&) const override {
-    return {{2.0}, {10.0}};
+    return {{0.0}, {10.0}};
   }
   Identifiability identifiability(const Series& s) const override {
     if (specimens_with_several_spans(s) == 0)
@@ -150,7 +150,7 @@ class LoadTrainCompliance : public Mechanism {
   }
   std::vector<std::vector<double>> starts(const Series& s) const override {
     const double c = scale_of(s).compliance * 1e6;
-    return {{0.01 * c}, {0.08 * c}};
+    return {{0.0}, {0.08 * c}};
   }
   Identifiability identifiability(const Series& s) const override {
     if (specimens_with_several_spans(s) == 0)
@@ -184,7 +184,7 @@ class LocalIndentation : public Mechanism {
     const SeriesScale sc = scale_of(s);
     // lambda giving 2 % and 10 % of the crosshead displacement at the median peak force.
     const double unit = sc.depth * std::cbrt(std::pow(sc.f_max / (sc.E * sc.depth * sc.depth), 2));
-    return {{0.02 * sc.u_max / unit}, {0.1 * sc.u_max / unit}};
+    return {{0.0}, {0.1 * sc.u_max / unit}};
   }
   Identifiability identifiability(const Series& s) const override {
     std::string st = "identified by the curvature of the loading curves (force-dependent "
@@ -249,7 +249,7 @@ class SupportFriction : public Mechanism {
            "no relaxation during holds";
   }
   std::vector<std::vector<double>> starts(const Series&) const override {
-    return {{0.05}, {0.3}};
+    return {{0.0}, {0.3}};
   }
   Identifiability identifiability(const Series& s) const override {
     if (!has_segment(s, "unloading"))
@@ -291,7 +291,7 @@ class Viscoelasticity : public Mechanism {
            "crosshead speed, loading-unloading hysteresis";
   }
   std::vector<std::vector<double>> starts(const Series&) const override {
-    return {{0.03, std::log(3.0)}, {0.05, std::log(20.0)}};
+    return {{0.0, std::log(3.0)}, {0.05, std::log(20.0)}};
   }
   Identifiability identifiability(const Series& s) const override {
     const bool hold = has_segment(s, "hold"), unload = has_segment(s, "unloading");
@@ -337,7 +337,7 @@ class LargeDeflection : public Mechanism {
     return "a reversible curvature of the force-deflection curve that grows with (delta/L)^2, "
            "i.e. with the deflection relative to the span, not with the force";
   }
-  std::vector<std::vector<double>> starts(const Series&) const override { return {{4.0}, {-4.0}}; }
+  std::vector<std::vector<double>> starts(const Series&) const override { return {{0.0}, {-4.0}}; }
   Identifiability identifiability(const Series& s) const override {
     const double r = scale_of(s).max_relative_deflection;
     if (r < 0.01)

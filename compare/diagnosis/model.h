@@ -65,7 +65,9 @@ class Mechanism {
   virtual std::vector<ParameterSpec> parameters() const = 0;
   virtual std::string left_out() const = 0;    // the physics, in words
   virtual std::string signature() const = 0;   // what in the data shows it
-  /// Starting values (internal, i.e. after the transform) for the fit.
+  /// Starting values (internal, i.e. after the transform) for the fit; where the baseline is an
+  /// interior value (identity parameters) the first start is the baseline itself, so that the
+  /// extended fit cannot end below the model it extends.
   virtual std::vector<std::vector<double>> starts(const Series& s) const = 0;
   virtual Identifiability identifiability(const Series& s) const = 0;
 

@@ -57,10 +57,11 @@ std::vector<Segment> detect_segments(const std::vector<double>& t, const std::ve
   for (std::size_t i = 0; i < n; ++i) av[i] = std::abs(v[i]);
   std::vector<double> sorted = av;
   std::sort(sorted.begin(), sorted.end());
-  const double typical = sorted[static_cast<std::size_t>(0.75 * (n - 1))];
+  // Typical moving speed: a high percentile (holds may fill most of a recording).
+  const double typical = sorted[static_cast<std::size_t>(0.98 * (n - 1))];
   std::vector<int> dir(n);
   for (std::size_t i = 0; i < n; ++i)
-    dir[i] = av[i] < 0.02 * typical ? 0 : (v[i] > 0 ? 1 : -1);
+    dir[i] = av[i] <= 0.02 * typical ? 0 : (v[i] > 0 ? 1 : -1);
   // Runs, with runs shorter than 3 samples merged into their predecessor.
   struct Run { int dir; std::size_t b, e; };
   std::vector<Run> runs;
@@ -165,7 +166,7 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     sp.section.width_m = 1e-3 * t.number_or("width_mm", sp.section.depth_m * 1e3, positive);
     if (sp.section.hollow() && t.has("width_mm"))
       t.fail("width_mm", "an elliptical section is supported for solid specimens only");
-    sp.length_m = 1e-3 * t.number("length_mm", positive);
+    sp.length_m = 1e-3 * t.number_or("length_mm", 0.0, non_negative);  // 0: not recorded
     t.finish();
     s.specimens.push_back(sp);
   }
@@ -186,7 +187,8 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     ti.id = t.string_or("id", fs::path(file).stem().string());
     if (!test_ids.insert(ti.id).second) t.fail("id", "duplicate test id '" + ti.id + "'");
     ti.span_m = 1e-3 * t.number("span_mm", positive);
-    if (ti.span_m >= it->length_m) t.fail("span_mm", "the span must be shorter than the specimen");
+    if (it->length_m > 0 && ti.span_m >= it->length_m)
+      t.fail("span_mm", "the span must be shorter than the specimen ([[specimen]] length_mm)");
     ti.indenter_diameter_m = 1e-3 * t.number("indenter_diameter_mm", non_negative);
     ti.speed_m_per_s = 1e-3 / 60.0 * t.number("crosshead_speed_mm_per_min", positive);
     ti.protocol = t.string("protocol");

@@ -6,7 +6,7 @@
 //   [analysis]  optional: exclude_after_peak (true: monotone-loading tests are analysed up to the
 //               force maximum, the post-failure part is reported as excluded), skip_bad_rows
 //   [[specimen]] id, outer_diameter_mm (in the loading direction), wall_thickness_mm (absent or 0:
-//               solid), length_mm, optional width_mm (solid ellipse: diameter across the load)
+//               solid), length_mm (absent or 0: not recorded), optional width_mm (solid ellipse: diameter across the load)
 //   [[test]]    specimen, file, span_mm, indenter_diameter_mm (0: not known),
 //               crosshead_speed_mm_per_min, protocol (free text), optional id
 // Tests are listed in the order they were run: a specimen's history (damage) follows that order.

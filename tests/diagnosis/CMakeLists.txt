@@ -1,0 +1,6 @@
+# Diagnosis layer: readers, mechanism models, fitting and selection, end-to-end runs; the blind
+# evaluation on concealed mechanisms is `slow` (about two minutes on two busy cores).
+straw_add_test(test_diagnosis_readers SOURCES test_readers.cpp LIBS straw_diagnosis LABELS quick)
+straw_add_test(test_diagnosis_model SOURCES test_model.cpp LIBS straw_diagnosis LABELS quick)
+straw_add_test(test_diagnosis_diagnose SOURCES test_diagnose.cpp LIBS straw_diagnosis LABELS quick)
+straw_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBS straw_diagnosis LABELS slow)

@@ -1,0 +1,162 @@
+// End-to-end diagnosis: nothing named on null data, the right mechanism named with a better fit,
+// identifiability statements, the result files, the CLI, and the real brace-root recordings.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "case_file.h"
+#include "compare/diagnosis/diagnose.h"
+#include "compare/diagnosis/synth.h"
+
+using namespace straw::diagnosis;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("straw_test_" + name + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Series synth_series(const std::string& mech, unsigned long seed, int specimens, const fs::path& dir) {
+  SynthOptions o;
+  o.mechanism = mech;
+  o.seed = seed;
+  o.specimens = specimens;
+  o.magnitude = 0.5;
+  write_series(synthesize(o), dir.string(), "plain");
+  return read_series(dir.string());
+}
+
+}  // namespace
+
+TEST(Diagnose, NullSeriesNamesNothing) {
+  const fs::path d = temp_dir("null");
+  const Series s = synth_series("null", 424242, 3, d);
+  const Diagnosis r = diagnose(s);
+  EXPECT_TRUE(r.missing_physics.empty()) << r.missing_physics.front();
+  EXPECT_TRUE(r.mismatch.empty());
+  EXPECT_EQ(r.after.rmse, r.before.rmse);
+  fs::remove_all(d);
+}
+
+TEST(Diagnose, ViscoelasticityNamedAndFitImproves) {
+  const fs::path d = temp_dir("visc");
+  SynthOptions o;
+  o.mechanism = "viscoelasticity";
+  o.seed = 515151;
+  o.specimens = 3;
+  o.magnitude = 0.4;
+  const auto syn = synthesize(o);
+  write_series(syn, d.string(), "bluehill");  // through the Bluehill reader this time
+  const Series s = read_series(d.string());
+  const Diagnosis r = diagnose(s);
+  ASSERT_EQ(r.missing_physics, std::vector<std::string>{"viscoelasticity"});
+  EXPECT_LT(r.after.rmse, 0.7 * r.before.rmse);
+  EXPECT_LT(r.after.bic, r.before.bic);
+  EXPECT_FALSE(r.mismatch.empty());
+  bool hold = false;
+  for (const auto& m : r.mismatch) hold = hold || m.segment == "hold";
+  EXPECT_TRUE(hold) << "relaxation shows in the holds";
+  const auto j = diagnosis_json(s, r);
+  const double beta = j["parameters"]["mechanisms"]["viscoelasticity"]["branch_fraction"]["value"];
+  const double sd = j["parameters"]["mechanisms"]["viscoelasticity"]["branch_fraction"]["sd"];
+  const double truth = syn.truth["parameters"]["branch_fraction"];
+  EXPECT_NEAR(beta, truth, std::max(4 * sd, 0.1 * truth));
+  fs::remove_all(d);
+}
+
+TEST(Diagnose, OneSpanCannotSeparateShearFromModulus) {
+  const fs::path d = temp_dir("onespan");
+  SynthOptions o;
+  o.mechanism = "shear_deformation";
+  o.seed = 77;
+  o.specimens = 3;
+  auto syn = synthesize(o);
+  // Keep only the 30 mm tests: one span per specimen.
+  Series& s = syn.series;
+  std::vector<TestInfo> keep;
+  for (auto& t : s.tests)
+    if (std::abs(t.span_m - 30e-3) < 1e-9) keep.push_back(t);
+  s.tests = keep;
+  s.tests_of_specimen.assign(s.specimens.size(), {});
+  for (std::size_t j = 0; j < s.tests.size(); ++j) s.tests_of_specimen[s.tests[j].specimen].push_back(j);
+  write_series(syn, d.string(), "plain");
+  const Series r = read_series(d.string());
+  const Diagnosis dg = diagnose(r);
+  bool found = false;
+  for (const auto& [id, st] : dg.identifiability)
+    if (id == "shear_deformation") {
+      found = true;
+      EXPECT_NE(st.find("one span cannot separate shear from modulus"), std::string::npos) << st;
+    }
+  EXPECT_TRUE(found);
+  for (const auto& c : dg.candidates)
+    if (c.id == "shear_deformation") EXPECT_FALSE(c.testable);
+  EXPECT_TRUE(std::find(dg.missing_physics.begin(), dg.missing_physics.end(), "shear_deformation") ==
+              dg.missing_physics.end());
+  fs::remove_all(d);
+}
+
+TEST(Diagnose, CommandLineWritesJsonAndReport) {
+  const fs::path d = temp_dir("cli");
+  const std::string exe = STRAW_BINARY;
+  ASSERT_EQ(std::system((exe + " synth --mechanism support_friction --seed 9 --specimens 2 --format semicolon --out " +
+                         (d / "series").string() + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((exe + " diagnose " + (d / "series").string() + " --out " + (d / "out").string() +
+                         " > /dev/null").c_str()), 0);
+  std::ifstream f(d / "out/diagnosis.json");
+  nlohmann::json j;
+  f >> j;
+  for (const char* k : {"missing_physics", "mismatch", "fit_before", "fit_after", "parameters"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["fit_before"].contains("rmse_N") && j["fit_after"].contains("bic"));
+  EXPECT_EQ(j["missing_physics"], nlohmann::json::array({"support_friction"}));
+  for (const auto& m : j["mismatch"])
+    for (const char* k : {"test", "from_mm", "to_mm", "segment", "description"}) EXPECT_TRUE(m.contains(k));
+  std::ifstream h(d / "out/report.html");
+  const std::string html((std::istreambuf_iterator<char>(h)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("support_friction"), std::string::npos);
+  // The report rebuilds from the result files alone.
+  fs::remove(d / "out/report.html");
+  ASSERT_EQ(std::system((exe + " diagnose-report " + (d / "out").string()).c_str()), 0);
+  EXPECT_TRUE(fs::exists(d / "out/report.html"));
+  // Bad input: exit code 2 and a message naming the file and line.
+  std::ofstream(d / "series/series.toml", std::ios::app) << "\n[bogus]\n";
+  const std::string err = (d / "err.txt").string();
+  EXPECT_EQ(WEXITSTATUS(std::system((exe + " diagnose " + (d / "series").string() + " --out " +
+                                     (d / "out2").string() + " 2> " + err).c_str())), 2);
+  std::ifstream e(err);
+  const std::string msg((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+  EXPECT_NE(msg.find("series.toml:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bogus"), std::string::npos) << msg;
+  fs::remove_all(d);
+}
+
+TEST(Diagnose, RealBraceRootsEndToEnd) {
+  const fs::path series = fs::path(STRAW_SOURCE_DIR) / "cases/recordings/brace_root_1267";
+  Series s;
+  try {
+    s = read_series(series.string());
+  } catch (const straw::InputError& e) {
+    if (std::string(e.what()).find("recording not found") != std::string::npos)
+      GTEST_SKIP() << "shared data not available: " << e.what();
+    throw;
+  }
+  EXPECT_EQ(s.tests.size(), 17u);
+  EXPECT_EQ(s.skipped_rows(), 0u);
+  const Diagnosis d = diagnose(s);
+  EXPECT_TRUE(std::isfinite(d.after.rmse));
+  EXPECT_LE(d.after.rmse, d.before.rmse);
+  // Monotone loading on one span: shear and load-train compliance cannot be identified.
+  for (const auto& c : d.candidates)
+    if (c.id == "shear_deformation" || c.id == "load_train_compliance" || c.id == "support_friction")
+      EXPECT_FALSE(c.testable) << c.id;
+  EXPECT_FALSE(d.missing_physics.empty()) << "yielding roots are not Euler-Bernoulli beams";
+}

@@ -1,0 +1,202 @@
+// The response model and its mechanisms against closed-form results, the fitter against known
+// parameters, the noise statistics and the generator's determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include "bending_test.h"
+#include "compare/diagnosis/fit.h"
+#include "compare/diagnosis/model.h"
+#include "compare/diagnosis/synth.h"
+#include "fem_reference/beam/beam_theory.h"
+
+using namespace straw;
+using namespace straw::diagnosis;
+
+namespace {
+
+// One straw specimen; one test per crosshead history (time step 0.05 s).
+Series make_series(const std::vector<std::vector<double>>& histories, double span = 50e-3) {
+  Series s;
+  SpecimenInfo sp;
+  sp.id = "A";
+  sp.section = Section{4.34e-3, 4.34e-3, 0.42e-3};
+  sp.length_m = 81e-3;
+  s.specimens.push_back(sp);
+  s.tests_of_specimen.resize(1);
+  for (std::size_t k = 0; k < histories.size(); ++k) {
+    TestInfo t;
+    t.id = "T" + std::to_string(k);
+    t.span_m = span;
+    t.speed_m_per_s = 1e-4;
+    for (std::size_t i = 0; i < histories[k].size(); ++i) {
+      t.recording.time_s.push_back(0.05 * static_cast<double>(i));
+      t.recording.displacement_m.push_back(histories[k][i]);
+      t.recording.force_N.push_back(0);
+    }
+    t.analysed = t.recording.size();
+    t.segments = detect_segments(t.recording.time_s, t.recording.displacement_m, t.analysed);
+    s.tests_of_specimen[0].push_back(s.tests.size());
+    s.tests.push_back(t);
+  }
+  return s;
+}
+
+std::vector<double> ramp(double to, int n, double from = 0) {
+  std::vector<double> u;
+  for (int i = 0; i < n; ++i) u.push_back(from + (to - from) * i / (n - 1));
+  return u;
+}
+
+std::vector<double> theta_of(const SeriesModel& m, double E, std::vector<double> mech) {
+  std::vector<double> th(m.size(), 0.0);
+  th[0] = std::log(E / 1e9);
+  for (std::size_t k = 0; k < mech.size(); ++k) th[m.size() - mech.size() + k] = mech[k];
+  return th;
+}
+
+const double E = 2e9;
+
+}  // namespace
+
+TEST(Model, BaselineIsEq6) {
+  const Series s = make_series({ramp(1e-3, 50)});
+  SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {});
+  const auto F = m.predict(theta_of(m, E, {}))[0];
+  const double k = slope_eq6(E, 50e-3, annulus_second_moment(4.34e-3, 0.42e-3));
+  for (std::size_t i = 0; i < F.size(); i += 7) EXPECT_NEAR(F[i], k * s.tests[0].recording.displacement_m[i], 1e-9);
+}
+
+TEST(Model, ShearIsTimoshenkoCowper) {
+  const Series s = make_series({ramp(1e-3, 20)}, 30e-3);
+  SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {"shear_deformation"});
+  const double ratio = 12;
+  const auto F = m.predict(theta_of(m, E, {ratio}))[0];
+  const beam::TubeSection sec{4.34e-3, 0.42e-3};
+  const double C = beam::timoshenko_compliance(30e-3, sec, beam::BeamMaterial{E, E / ratio, 0.3});
+  EXPECT_NEAR(F.back(), 1e-3 / C, 1e-9 * F.back());
+}
+
+TEST(Model, LoadTrainAndIndentationAreInSeries) {
+  const Series s = make_series({ramp(1e-3, 30)});
+  const double Cb = beam::bending_compliance(50e-3, E, annulus_second_moment(4.34e-3, 0.42e-3));
+  SeriesModel lt(s, std::make_shared<ClosedFormBeam>(), {"load_train_compliance"});
+  const double c = 0.1 * Cb;
+  const auto F = lt.predict(theta_of(lt, E, {c * 1e6}))[0];
+  EXPECT_NEAR(F.back(), 1e-3 / (Cb + c), 1e-9);
+  SeriesModel in(s, std::make_shared<ClosedFormBeam>(), {"local_indentation"});
+  const double lambda = 3;
+  const auto Fi = in.predict(theta_of(in, E, {lambda}))[0];
+  for (std::size_t i = 5; i < Fi.size(); i += 6) {
+    const double q = Fi[i] / (E * 4.34e-3 * 4.34e-3);
+    const double u = Cb * Fi[i] + lambda * 4.34e-3 * std::cbrt(q * q);
+    EXPECT_NEAR(u, s.tests[0].recording.displacement_m[i], 1e-12);
+  }
+}
+
+TEST(Model, FrictionStiffensLoadingAndSoftensUnloading) {
+  auto u = ramp(1e-3, 200);
+  const auto down = ramp(0.2e-3, 200, 1e-3);
+  u.insert(u.end(), down.begin() + 1, down.end());
+  const Series s = make_series({u});
+  SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {"support_friction"});
+  const double mu = 0.2, r = 1.5 * mu * 4.34e-3 / 50e-3;
+  const auto F = m.predict(theta_of(m, E, {mu}))[0];
+  const double k = slope_eq6(E, 50e-3, annulus_second_moment(4.34e-3, 0.42e-3));
+  EXPECT_NEAR(F[150] / (k * u[150]), 1 / (1 - r), 1e-9);
+  EXPECT_NEAR(F.back() / (k * u.back()), 1 / (1 + r), 1e-6);  // sliding has reversed fully
+}
+
+TEST(Model, ViscoelasticRelaxationInHold) {
+  auto u = ramp(1e-3, 40);
+  u.insert(u.end(), 400, 1e-3);  // 20 s hold
+  const Series s = make_series({u});
+  SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {"viscoelasticity"});
+  const double beta = 0.1, tau = 4;
+  const auto F = m.predict(theta_of(m, E, {beta, std::log(tau)}))[0];
+  const double k = slope_eq6(E, 50e-3, annulus_second_moment(4.34e-3, 0.42e-3));
+  const double Finf = k * 1e-3;
+  // Exponential decay of the branch force with tau over any stretch of the hold.
+  const double r = (F[439] - Finf) / (F[139] - Finf);
+  EXPECT_NEAR(r, std::exp(-300 * 0.05 / tau), 1e-9);
+  EXPECT_GT(F[40], Finf * 1.01);
+}
+
+TEST(Model, DamageIsPermanentAndSecant) {
+  auto u = ramp(2e-3, 100);
+  const auto down = ramp(0.5e-3, 100, 2e-3);
+  u.insert(u.end(), down.begin() + 1, down.end());
+  const Series s = make_series({u, ramp(1e-3, 50)});
+  SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {"damage"});
+  const double e0 = 0.002, ed = 0.004;
+  const auto F = m.predict(theta_of(m, E, {std::log(e0), std::log(ed)}));
+  const double k = slope_eq6(E, 50e-3, annulus_second_moment(4.34e-3, 0.42e-3));
+  const double emax = midspan_surface_strain(2e-3, 4.34e-3, 50e-3);
+  const double z = (emax - e0) / ed, keep = std::exp(-z * z);
+  EXPECT_NEAR(F[0].back() / (k * u.back()), keep, 1e-9);  // unloading on the secant
+  EXPECT_NEAR(F[1].back() / (k * 1e-3), keep, 1e-9);      // the next test starts damaged
+}
+
+TEST(Model, LargeDeflectionAndToe) {
+  const Series s = make_series({ramp(3e-3, 60)});
+  SeriesModel ld(s, std::make_shared<ClosedFormBeam>(), {"large_deflection"});
+  const auto F = ld.predict(theta_of(ld, E, {-10}))[0];
+  const double k = slope_eq6(E, 50e-3, annulus_second_moment(4.34e-3, 0.42e-3));
+  EXPECT_NEAR(F.back(), k * 3e-3 * (1 - 10 * std::pow(3e-3 / 50e-3, 2)), 1e-9);
+  SeriesModel toe(s, std::make_shared<ClosedFormBeam>(), {"seating_toe"});
+  const double w = 0.05e-3;
+  const auto Ft = toe.predict(theta_of(toe, E, {std::log(w)}))[0];
+  EXPECT_NEAR(Ft[0], k * w * std::log(2.0), 1e-9);       // half-seated at the zero offset
+  EXPECT_NEAR(Ft.back(), k * 3e-3, 1e-9 * k);            // fully seated far beyond the toe
+}
+
+TEST(Fit, RecoversKnownParameters) {
+  auto u = ramp(1e-3, 60);
+  u.insert(u.end(), 200, 1e-3);
+  const auto down = ramp(0.1e-3, 60, 1e-3);
+  u.insert(u.end(), down.begin() + 1, down.end());
+  Series s = make_series({u, u});
+  s.tests[1].span_m = 30e-3;
+  SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {"viscoelasticity"});
+  auto truth = theta_of(m, E, {0.06, std::log(5.0)});
+  truth[1] = -0.02;  // zero offsets (mm)
+  truth[2] = -0.01;
+  const auto F = m.predict(truth);
+  for (std::size_t j = 0; j < 2; ++j) s.tests[j].recording.force_N = F[j];
+  auto start = truth;
+  start[0] += 0.2;
+  start[3] = 0.02;
+  start[4] = std::log(2.0);
+  const FitResult r = fit_model(m, start);
+  EXPECT_TRUE(r.converged) << r.status;
+  for (std::size_t k = 0; k < truth.size(); ++k) EXPECT_NEAR(r.theta[k], truth[k], 1e-5) << m.names()[k];
+  EXPECT_LT(r.rmse, 1e-6);
+}
+
+TEST(Noise, Ar1Estimate) {
+  gsl_rng* g = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(g, 3);
+  std::vector<double> r(20000);
+  double a = 0;
+  for (auto& v : r) v = a = 0.8 * a + gsl_ran_gaussian(g, 0.01);
+  gsl_rng_free(g);
+  const Ar1 est = fit_ar1(r);
+  EXPECT_NEAR(est.rho, 0.8, 0.02);
+  EXPECT_NEAR(est.sigma, 0.01, 0.0003);
+}
+
+TEST(Synth, DeterministicForASeed) {
+  SynthOptions o;
+  o.mechanism = "support_friction";
+  o.seed = 17;
+  o.specimens = 2;
+  const auto a = synthesize(o), b = synthesize(o);
+  o.seed = 18;
+  const auto c = synthesize(o);
+  ASSERT_EQ(a.series.tests.size(), 6u);
+  EXPECT_EQ(a.series.tests[4].recording.force_N, b.series.tests[4].recording.force_N);
+  EXPECT_NE(a.series.tests[4].recording.force_N, c.series.tests[4].recording.force_N);
+  EXPECT_EQ(a.truth.dump(), b.truth.dump());
+}
