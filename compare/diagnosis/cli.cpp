@@ -21,7 +21,7 @@ namespace {
 
 struct DiagnoseArgs {
   std::string series, out, data_dir;
-  bool skip = false, no_report = false;
+  bool skip = false, no_report = false, exhaustive = false;
   std::vector<std::string> mechanisms;
   int max_mechanisms = 3;
 };
@@ -47,11 +47,13 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   dg->add_flag("--no-report", da->no_report, "write diagnosis.json and curves.csv only");
   dg->add_option("--mechanisms", da->mechanisms, "candidate mechanisms (default: the whole catalogue)")->delimiter(',');
   dg->add_option("--max-mechanisms", da->max_mechanisms, "at most this many mechanisms are named");
+  dg->add_flag("--exhaustive", da->exhaustive, "retry every testable mechanism at every step (slower)");
   dg->callback([da] {
     const Series s = read_series(da->series, SeriesOptions{da->skip, da->data_dir});
     DiagnoseOptions o;
     o.candidates = da->mechanisms;
     o.max_mechanisms = da->max_mechanisms;
+    o.prune_after_first_step = !da->exhaustive;
     const Diagnosis d = diagnose(s, o);
     write_diagnosis(s, d, da->out);
     if (!da->no_report) write_report(da->out);

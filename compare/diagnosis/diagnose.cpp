@@ -128,7 +128,7 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
       if (std::find(chosen.begin(), chosen.end(), id) != chosen.end()) continue;
       // After the first step only mechanisms that improved the baseline on their own are tried
       // again (keeps the search linear in the catalogue).
-      if (step > 1 && std::none_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateTest& c) {
+      if (step > 1 && o.prune_after_first_step && std::none_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateTest& c) {
             return c.step == 1 && c.id == id && c.significant;
           }))
         continue;

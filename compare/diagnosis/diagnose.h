@@ -29,6 +29,9 @@ struct Thresholds {
 struct DiagnoseOptions {
   Thresholds thresholds;
   int max_mechanisms = 3;
+  // After the first step, try again only the mechanisms that were significant on their own
+  // (keeps the search linear in the catalogue); false: every testable mechanism at every step.
+  bool prune_after_first_step = true;
   std::vector<std::string> candidates;  // default: the whole catalogue
   FitOptions fit;
 };

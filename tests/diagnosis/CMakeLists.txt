@@ -4,3 +4,4 @@ straw_add_test(test_diagnosis_readers SOURCES test_readers.cpp LIBS straw_diagno
 straw_add_test(test_diagnosis_model SOURCES test_model.cpp LIBS straw_diagnosis LABELS quick)
 straw_add_test(test_diagnosis_diagnose SOURCES test_diagnose.cpp LIBS straw_diagnosis LABELS quick)
 straw_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBS straw_diagnosis LABELS slow)
+straw_add_test(test_diagnosis_brace_root SOURCES test_brace_root.cpp LIBS straw_diagnosis LABELS slow)

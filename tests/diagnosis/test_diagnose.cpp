@@ -139,24 +139,19 @@ TEST(Diagnose, CommandLineWritesJsonAndReport) {
   fs::remove_all(d);
 }
 
-TEST(Diagnose, RealBraceRootsEndToEnd) {
-  const fs::path series = fs::path(STRAW_SOURCE_DIR) / "cases/recordings/brace_root_1267";
-  Series s;
-  try {
-    s = read_series(series.string());
-  } catch (const straw::InputError& e) {
-    if (std::string(e.what()).find("recording not found") != std::string::npos)
-      GTEST_SKIP() << "shared data not available: " << e.what();
-    throw;
+
+TEST(Diagnose, CommittedExamples) {
+  // cases/recordings/synthetic_*: small series in the three formats; truth.json holds the answer.
+  for (const char* name : {"synthetic_null_101", "synthetic_concealed_202", "synthetic_concealed_303"}) {
+    const fs::path dir = fs::path(STRAW_SOURCE_DIR) / "cases/recordings" / name;
+    std::ifstream t(dir / "truth.json");
+    nlohmann::json truth;
+    t >> truth;
+    const std::string want = truth["mechanism"];
+    const Diagnosis d = diagnose(read_series(dir.string()));
+    if (want == "null")
+      EXPECT_TRUE(d.missing_physics.empty()) << name;
+    else
+      EXPECT_EQ(d.missing_physics, std::vector<std::string>{want}) << name;
   }
-  EXPECT_EQ(s.tests.size(), 17u);
-  EXPECT_EQ(s.skipped_rows(), 0u);
-  const Diagnosis d = diagnose(s);
-  EXPECT_TRUE(std::isfinite(d.after.rmse));
-  EXPECT_LE(d.after.rmse, d.before.rmse);
-  // Monotone loading on one span: shear and load-train compliance cannot be identified.
-  for (const auto& c : d.candidates)
-    if (c.id == "shear_deformation" || c.id == "load_train_compliance" || c.id == "support_friction")
-      EXPECT_FALSE(c.testable) << c.id;
-  EXPECT_FALSE(d.missing_physics.empty()) << "yielding roots are not Euler-Bernoulli beams";
 }

@@ -1,0 +1,38 @@
+// The real brace-root recordings (Instron Bluehill, shared data) run end to end (about a minute:
+// 17 recordings, 40 000 samples, labelled slow).  Skipped when the shared data is not present.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "case_file.h"
+#include "compare/diagnosis/diagnose.h"
+
+using namespace straw::diagnosis;
+namespace fs = std::filesystem;
+
+TEST(Diagnose, RealBraceRootsEndToEnd) {
+  const fs::path series = fs::path(STRAW_SOURCE_DIR) / "cases/recordings/brace_root_1267";
+  Series s;
+  try {
+    s = read_series(series.string());
+  } catch (const straw::InputError& e) {
+    if (std::string(e.what()).find("recording not found") != std::string::npos)
+      GTEST_SKIP() << "shared data not available: " << e.what();
+    throw;
+  }
+  EXPECT_EQ(s.tests.size(), 17u);
+  EXPECT_EQ(s.skipped_rows(), 0u);
+  const Diagnosis d = diagnose(s);
+  EXPECT_TRUE(std::isfinite(d.after.rmse));
+  EXPECT_LE(d.after.rmse, d.before.rmse);
+  // Monotone loading on one span: shear and load-train compliance cannot be identified.
+  for (const auto& c : d.candidates)
+    if (c.id == "shear_deformation" || c.id == "load_train_compliance" || c.id == "support_friction")
+      EXPECT_FALSE(c.testable) << c.id;
+  EXPECT_FALSE(d.missing_physics.empty()) << "yielding roots are not Euler-Bernoulli beams";
+  std::cout << "brace roots: missing_physics =";
+  for (const auto& m : d.missing_physics) std::cout << " " << m;
+  std::cout << "; rmse " << d.before.rmse << " -> " << d.after.rmse << " N\n";
+}
