@@ -92,4 +92,15 @@ struct DemBendingResult {
 
 DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions& options = {});
 
+/// The bonds of the middle interface of the straw this case builds, for closed-form bond-to-beam
+/// mappings: section positions (y, z) of each bond's midpoint relative to the bonds' centroid
+/// (z vertical: the bending lever), the unit pitch and the bond pairing's name.
+struct InterfaceGeometry {
+  std::vector<std::pair<double, double>> positions_m;
+  double pitch_m = 0;
+  std::string pairing;
+  std::string topology;
+};
+InterfaceGeometry interface_geometry(const DemBendingCase& c);
+
 }  // namespace straw::dem

@@ -1,4 +1,114 @@
+// `straw compare`, `straw report`, `straw check` and `straw bench compare`.
 #include "cli.h"
+
+#include <chrono>
+#include <iostream>
+
+#include "case_file.h"
+#include "compare/comparison/report.h"
+#ifdef STRAW_HAVE_FEM
+#include "compare/comparison/run_comparison.h"
+#endif
+#include "dem/dem_bending_test.h"
+#ifdef STRAW_HAVE_FEM
+#include "fem_reference/tube_bending.h"
+#endif
+
 namespace straw::comparison {
-void register_commands(CLI::App& /*app*/, CLI::App& /*bench*/) {}
+
+namespace {
+
+#ifdef STRAW_HAVE_FEM
+int compare_command(const std::string& case_path, const std::string& out, bool quiet) {
+  CompareOptions o;
+  o.out_dir = out;
+  o.progress = !quiet;
+  const ComparisonOutcome r = run_comparison(case_path, o);
+  for (const auto& q : r.quantities) {
+    std::cout.precision(5);
+    std::cout << q.name << ": dem " << q.dem << "  fem " << q.fem << "  beam " << q.beam;
+    if (std::isfinite(q.rel_diff())) std::cout << "  gap " << 100 * q.rel_diff() << " %";
+    if (q.gated()) std::cout << (q.pass() ? "  [pass]" : "  [FAIL]");
+    std::cout << "\n";
+  }
+  std::cout << "report: " << out << "/report.html\n";
+  if (!r.pass()) {
+    for (const auto& f : r.failures()) std::cerr << "straw compare: gate failed: " << f << "\n";
+    return 3;
+  }
+  return 0;
+}
+#endif
+
+/// Validate a case file against every model's reader without running anything.
+void check_command(const std::string& case_path) {
+  auto file = CaseFile::load(case_path);
+  file->check_top_level(known_case_sections());
+  const Table root = file->root();
+  if (root.has("dem")) dem::read_dem_bending_case(root);
+#ifdef STRAW_HAVE_FEM
+  if (root.has("material") || root.has("fem")) fem::read_tube_case(root);
+#endif
+  if (!root.has("dem") && !root.has("material") && !root.has("fem")) {
+    const Specimen s = read_specimen(root);
+    read_rig(root, s);
+    read_evaluation(root);
+  }
+  std::cout << case_path << ": ok\n";
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app, CLI::App& bench) {
+#ifdef STRAW_HAVE_FEM
+  {
+    auto* c = app.add_subcommand("compare", "Run the DEM, the FE tube and beam theory side by side; gate on agreement");
+    auto case_path = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>("out/compare");
+    auto quiet = std::make_shared<bool>(false);
+    c->add_option("case", *case_path, "case file (TOML)")->required();
+    c->add_option("--out", *out, "output folder");
+    c->add_flag("--quiet", *quiet, "no progress line");
+    c->callback([=]() {
+      const int rc = compare_command(*case_path, *out, *quiet);
+      if (rc != 0) throw CLI::RuntimeError(rc);
+    });
+  }
+#else
+  (void)bench;
+#endif
+  {
+    auto* c = app.add_subcommand("report", "Rebuild report.html of a comparison from its result files");
+    auto dir = std::make_shared<std::string>();
+    c->add_option("dir", *dir, "comparison output folder")->required();
+    c->callback([=]() {
+      write_comparison_report(*dir);
+      std::cout << *dir << "/report.html\n";
+    });
+  }
+  {
+    auto* c = app.add_subcommand("check", "Validate a case file against every model's reader (runs nothing)");
+    auto case_path = std::make_shared<std::string>();
+    c->add_option("case", *case_path, "case file (TOML)")->required();
+    c->callback([=]() { check_command(*case_path); });
+  }
+#ifdef STRAW_HAVE_FEM
+  {
+    auto* c = bench.add_subcommand("compare", "Time the full paper comparison (DEM + FE + beam)");
+    auto case_path = std::make_shared<std::string>("cases/paper/compare.toml");
+    auto out = std::make_shared<std::string>("out/bench_compare");
+    c->add_option("case", *case_path, "case file");
+    c->add_option("--out", *out, "output folder");
+    c->callback([=]() {
+      const auto t0 = std::chrono::steady_clock::now();
+      CompareOptions o;
+      o.out_dir = *out;
+      run_comparison(*case_path, o);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cout << "straw bench compare: " << *case_path << ": " << s << " s wall\n";
+    });
+  }
+#endif
+}
+
 }  // namespace straw::comparison

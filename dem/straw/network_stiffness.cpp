@@ -1,5 +1,9 @@
 #include "network_stiffness.h"
 
+#include <stdexcept>
+
+#include "dem/dem_bending_test.h"
+
 namespace straw::dem {
 
 double NetworkBeam::slope_N_per_m(double L) const {
@@ -35,6 +39,34 @@ NetworkBeam network_beam(const System& s, const StrawLayout& layout, double h) {
     nb.GA_N += h * law.shear_stiffness();
   }
   return nb;
+}
+
+InterfaceGeometry interface_geometry(const DemBendingCase& c) {
+  if (c.model->topology == Topology::fully_bonded)
+    throw std::invalid_argument("interface_geometry: the fully bonded wall has no rigid-unit interfaces");
+  System s;
+  const StrawLayout layout = build_straw(*c.model, c.bond, c.specimen.mass_per_length_kg_per_m, s);
+  InterfaceGeometry g;
+  g.pitch_m = c.model->unit.height_m;
+  g.pairing = c.model->pairing == BondPairing::paper_literal ? "paper_literal" : "potyondy_cundall";
+  g.topology = to_string(c.model->topology);
+  const int k = static_cast<int>(layout.unit_x.size()) / 2 - 1;
+  double y0 = 0, z0 = 0;
+  for (std::size_t i = 0; i < s.bonds.size(); ++i) {
+    if (s.bonds.tag[i] != k) continue;
+    const Vec3 xa = s.bodies[s.bonds.body_a[i]].x + s.bodies[s.bonds.body_a[i]].rotation() * s.bonds.anchor_a[i];
+    const Vec3 xb = s.bodies[s.bonds.body_b[i]].x + s.bodies[s.bonds.body_b[i]].rotation() * s.bonds.anchor_b[i];
+    const Vec3 m = 0.5 * (xa + xb);
+    g.positions_m.emplace_back(m.y(), m.z());
+    y0 += m.y();
+    z0 += m.z();
+  }
+  const double n = static_cast<double>(g.positions_m.size());
+  for (auto& p : g.positions_m) {
+    p.first -= y0 / n;
+    p.second -= z0 / n;
+  }
+  return g;
 }
 
 }  // namespace straw::dem

@@ -1,2 +1,12 @@
 straw_add_test(test_comparison_layer SOURCES test_bond_beam_mapping.cpp test_agreement.cpp test_report.cpp
   LIBS straw_comparison straw_beam LABELS quick)
+
+# CI agreement gate: the DEM straw with bonds mapped from the tube's E and G against the FE tube and
+# Timoshenko; tolerances from the case file's [compare.tolerance].  `straw compare` exits non-zero
+# when a gate fails.
+if(STRAW_WITH_FEM)
+add_test(NAME agreement_mapped_axis
+  COMMAND straw compare ${PROJECT_SOURCE_DIR}/cases/verification/compare_mapped_axis.toml
+          --out ${CMAKE_CURRENT_BINARY_DIR}/agreement_mapped_axis --quiet)
+set_tests_properties(agreement_mapped_axis PROPERTIES LABELS "agreement;slow" TIMEOUT 900)
+endif()

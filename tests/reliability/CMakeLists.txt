@@ -21,3 +21,8 @@ endfunction()
 straw_add_fuzz(case_file
   SOURCES ${FUZZ_DIR}/case_file_fuzz.cpp ${FUZZ_DIR}/fuzz_targets.cpp
   LIBS straw_case)
+
+# The bad-input corpus (needs the full program: FE sections are validated by the FE reader).
+if(STRAW_WITH_FEM)
+  straw_add_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS straw_case LABELS quick)
+endif()

@@ -1,0 +1,231 @@
+#include "run_comparison.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "bending_test.h"
+#include "case_file.h"
+#include "compare/comparison/bond_beam_mapping.h"
+#include "compare/comparison/compliance_budget.h"
+#include "compare/comparison/report.h"
+#include "dem/dem_bending_test.h"
+#include "fem_reference/beam/beam_theory.h"
+#include "fem_reference/tube_bending.h"
+#include "results.h"
+
+namespace straw::comparison {
+
+namespace {
+
+// The quantities every comparison reports; tolerances for any of them come from [compare.tolerance].
+const std::vector<std::string> quantity_names = {
+    "slope_centreline_N_per_mm", "slope_indenter_N_per_mm", "E_eq6_centreline_GPa",
+    "E_eq6_indenter_GPa",        "fem_vs_timoshenko_slope_N_per_mm"};
+
+struct CompareSettings {
+  Gates gates;
+  std::string bonds = "case";        // "case": the case's bonds; "mapped": from [material]
+  std::vector<double> span_ratios;   // span / D of the agreement study (empty: none)
+  bool study_fem = true;             // run the FE at each span of the study
+};
+
+CompareSettings read_compare_settings(const Table& root) {
+  CompareSettings s;
+  if (auto c = root.optional_table("compare")) {
+    s.gates = read_gates(*c, quantity_names);
+    s.bonds = c->choice_or("bonds", {"case", "mapped"}, "case");
+    if (c->has("span_ratios")) s.span_ratios = c->number_array("span_ratios", positive);
+    s.study_fem = c->boolean_or("study_fem", true);
+    c->finish();
+  }
+  return s;
+}
+
+/// Bond stiffnesses that make the DEM chain a beam with the tube's EI (Eq. 7 section, E_L) and
+/// shear rigidity k G_LT A (Cowper), for the case's own bond topology and disk radius.
+void map_bonds_from_material(dem::DemBendingCase& dc, const fem::TubeCase& tc) {
+  const beam::TubeSection section{tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m};
+  const double EI = tc.material.E_L_Pa * section.second_moment();
+  const double kappa = beam::cowper_shear_coefficient(section, tc.material.nu_LT);
+  const double GA = kappa * tc.material.G_LT_Pa * section.area();
+  const dem::InterfaceGeometry g = dem::interface_geometry(dc);
+  InterfaceBonds bonds;
+  for (const auto& [y, z] : g.positions_m) bonds.positions_m.emplace_back(y, z);
+  bonds.disk_radius_m = dc.bond.disk_radius_m;
+  bonds.pitch_m = g.pitch_m;
+  const BondStiffness k = bond_stiffness_for(bonds, EI, GA, bond_pairing_from_name(g.pairing));
+  dc.bond.normal_stiffness_per_area_N_per_m3 = k.normal_per_area_N_per_m3;
+  dc.bond.shear_stiffness_per_area_N_per_m3 = k.shear_per_area_N_per_m3;
+}
+
+struct BeamValues {
+  double slope_timoshenko_N_per_m, slope_euler_bernoulli_N_per_m;
+  double bending_m_per_N, shear_m_per_N;
+};
+
+BeamValues beam_values(const fem::TubeCase& tc) {
+  const beam::TubeSection s{tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m};
+  const beam::BeamMaterial m{tc.material.E_L_Pa, tc.material.G_LT_Pa, tc.material.nu_LT};
+  const double L = tc.rig.span_m;
+  BeamValues b{};
+  b.bending_m_per_N = beam::euler_bernoulli_compliance(L, s, m);
+  b.shear_m_per_N = beam::timoshenko_compliance(L, s, m) - b.bending_m_per_N;
+  b.slope_timoshenko_N_per_m = 1.0 / (b.bending_m_per_N + b.shear_m_per_N);
+  b.slope_euler_bernoulli_N_per_m = 1.0 / b.bending_m_per_N;
+  return b;
+}
+
+std::string percent(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << 100.0 * v << " %";
+  return s.str();
+}
+
+/// One side-by-side run: DEM, FE and beam of one case, written under `dir`.
+struct SideBySide {
+  dem::DemBendingResult dem;
+  fem::TubeResult fem;
+  BeamValues beam;
+  std::vector<ComplianceBudget> budgets;
+};
+
+SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
+                            const std::string& dir, bool progress, bool run_fem = true) {
+  SideBySide r;
+  dem::RunOptions dopt;
+  dopt.output_dir = dir.empty() ? "" : dir + "/dem";
+  dopt.progress = progress;
+  r.dem = dem::run_dem_bending_test(dc, dopt);
+  if (run_fem) {
+    fem::TubeOptions fopt;
+    r.fem = fem::run_tube_bending(tc, fopt);
+    if (!dir.empty()) {
+      make_directories(dir + "/fem");
+      write_json(dir + "/fem/summary.json", r.fem.to_json());
+    }
+  }
+  r.beam = beam_values(tc);
+
+  const double L = tc.rig.span_m;
+  ComplianceBudget b;
+  b.model = "beam";
+  b.bending_m_per_N = r.beam.bending_m_per_N;
+  b.shear_m_per_N = r.beam.shear_m_per_N;
+  r.budgets.push_back(b);
+
+  if (run_fem) {
+    ComplianceBudget f;
+    f.model = "fem";
+    f.bending_m_per_N = r.beam.bending_m_per_N;  // same E and I as beam theory
+    f.shear_m_per_N = r.beam.shear_m_per_N;
+    f.unexplained_m_per_N = 1.0 / r.fem.slope_beam_N_per_m - f.bending_m_per_N - f.shear_m_per_N;
+    f.local_m_per_N = 1.0 / r.fem.slope_load_N_per_m - 1.0 / r.fem.slope_beam_N_per_m;
+    r.budgets.push_back(f);
+  }
+
+  ComplianceBudget d;
+  d.model = "dem";
+  d.bending_m_per_N = beam::bending_compliance(L, r.dem.predicted_EI_N_m2, 1.0);
+  d.shear_m_per_N = 1.0 / r.dem.predicted_slope_N_per_m - d.bending_m_per_N;
+  d.unexplained_m_per_N = 1.0 / r.dem.slope_N_per_m - 1.0 / r.dem.predicted_slope_N_per_m;
+  d.local_m_per_N = 1.0 / r.dem.slope_indenter_N_per_m - 1.0 / r.dem.slope_N_per_m;
+  r.budgets.push_back(d);
+  return r;
+}
+
+}  // namespace
+
+ComparisonOutcome run_comparison(const std::string& case_path, const CompareOptions& opt) {
+  auto file = CaseFile::load(case_path);
+  file->check_top_level(known_case_sections());
+  const Table root = file->root();
+  dem::DemBendingCase dc = dem::read_dem_bending_case(root);
+  const fem::TubeCase tc = fem::read_tube_case(root);
+  const CompareSettings cs = read_compare_settings(root);
+  if (cs.bonds == "mapped") map_bonds_from_material(dc, tc);
+
+  make_directories(opt.out_dir);
+  const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress);
+
+  auto q = [&](std::string name, double dem, double fem, double beam, std::string why) {
+    Quantity x{std::move(name), dem, fem, beam, cs.gates.reference,
+               cs.gates.tolerance_for(name), std::move(why)};
+    x.tolerance = cs.gates.tolerance_for(x.name);
+    return x;
+  };
+  const double I = annulus_second_moment(tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m);
+  const double L = tc.rig.span_m;
+  ComparisonOutcome out;
+  const ComplianceBudget& db = r.budgets.back();
+  const double dem_local_share = db.local_m_per_N / db.indenter_m_per_N();
+  out.quantities.push_back(q("slope_centreline_N_per_mm", 1e-3 * r.dem.slope_N_per_m,
+                             1e-3 * r.fem.slope_beam_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
+                             "DEM: midspan centreline; FE: section-averaged midspan; beam: Timoshenko"));
+  out.quantities.push_back(q("slope_indenter_N_per_mm", 1e-3 * r.dem.slope_indenter_N_per_m,
+                             1e-3 * r.fem.slope_load_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
+                             "DEM local contact is " + percent(dem_local_share) +
+                                 " of its indenter compliance (soft Hertz contacts)"));
+  out.quantities.push_back(q("E_eq6_centreline_GPa", 1e-9 * r.dem.E_eq6_Pa, 1e-9 * r.fem.E_eq6_beam_Pa,
+                             1e-9 * modulus_eq6(r.beam.slope_timoshenko_N_per_m, L, I), "Eq. 6 on the centreline slope"));
+  out.quantities.push_back(q("E_eq6_indenter_GPa", 1e-9 * r.dem.E_eq6_indenter_Pa,
+                             1e-9 * r.fem.E_eq6_load_Pa,
+                             1e-9 * modulus_eq6(r.beam.slope_timoshenko_N_per_m, L, I),
+                             "Eq. 6 on the indenter slope (what a tester measures)"));
+  Quantity fb = q("fem_vs_timoshenko_slope_N_per_mm", 1e-3 * r.fem.slope_beam_N_per_m,
+                  1e-3 * r.fem.slope_beam_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
+                  "FE section average against Timoshenko (checks the FE)");
+  fb.reference = "beam";
+  out.quantities.push_back(fb);
+
+  nlohmann::json j = out.to_json();
+  j["case"] = file->root().has("case") ? root.table("case").string_or("name", case_path) : case_path;
+  j["case_file"] = case_path;
+  j["bonds"] = cs.bonds;
+  j["bond_parameters"] = {{"disk_radius_mm", 1e3 * dc.bond.disk_radius_m},
+                          {"k_nb_N_per_m3", dc.bond.normal_stiffness_per_area_N_per_m3},
+                          {"k_tb_N_per_m3", dc.bond.shear_stiffness_per_area_N_per_m3}};
+  nlohmann::json budgets = nlohmann::json::array();
+  for (const auto& b : r.budgets) budgets.push_back(b.to_json());
+  j["budgets"] = budgets;
+  j["fem_slope_load_N_per_mm"] = 1e-3 * r.fem.slope_load_N_per_m;
+  j["fem_slope_beam_N_per_mm"] = 1e-3 * r.fem.slope_beam_N_per_m;
+  j["beam_slope_timoshenko_N_per_mm"] = 1e-3 * r.beam.slope_timoshenko_N_per_m;
+  j["beam_slope_euler_bernoulli_N_per_mm"] = 1e-3 * r.beam.slope_euler_bernoulli_N_per_m;
+  // Explanations, each computed from the budget of this run.
+  const ComplianceBudget& bb = r.budgets.front();
+  const ComplianceBudget& fbud = r.budgets[1];
+  nlohmann::json notes = nlohmann::json::array();
+  notes.push_back("Shear is " + percent(bb.shear_m_per_N / bb.centreline_m_per_N()) +
+                  " of the Timoshenko compliance at L/D = " +
+                  std::to_string(L / tc.specimen.outer_diameter_m).substr(0, 5) + " (Cowper k = " +
+                  std::to_string(beam::cowper_shear_coefficient(
+                      {tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m}, tc.material.nu_LT)).substr(0, 5) +
+                  "); Eq. 6 ignores it, so every Eq. 6 modulus here is an apparent one.");
+  notes.push_back("FE: the load point sinks " + percent(fbud.local_m_per_N / fbud.indenter_m_per_N()) +
+                  " more than the section average (wall ovalisation under the load patch); FE section "
+                  "average vs Timoshenko differs by " +
+                  percent(std::abs(1.0 / r.fem.slope_beam_N_per_m - bb.centreline_m_per_N()) / bb.centreline_m_per_N()) + ".");
+  notes.push_back("DEM: the Hertz contacts at nose and supports are " + percent(dem_local_share) +
+                  " of the indenter-measured compliance (straw-steel contacts with the case's straw shear "
+                  "modulus); a tester that reads the crosshead would report E_eq6 = " +
+                  std::to_string(1e-9 * r.dem.E_eq6_indenter_Pa).substr(0, 6) + " GPa instead of " +
+                  std::to_string(1e-9 * r.dem.E_eq6_Pa).substr(0, 6) + " GPa.");
+  notes.push_back("DEM: the bond network as a beam (EI = " + std::to_string(r.dem.predicted_EI_N_m2).substr(0, 8) +
+                  " N m^2, " + std::to_string(r.dem.bonds_per_interface.empty() ? 0 : r.dem.bonds_per_interface[r.dem.bonds_per_interface.size() / 2]) +
+                  " bonds per interface) predicts a centreline slope of " +
+                  std::to_string(1e-3 * r.dem.predicted_slope_N_per_m).substr(0, 6) + " N/mm; the run gives " +
+                  std::to_string(1e-3 * r.dem.slope_N_per_m).substr(0, 6) + " N/mm: the remainder (" +
+                  percent(db.unexplained_m_per_N / db.centreline_m_per_N()) +
+                  " of the centreline compliance) is discreteness of the rigid units, the support reaction "
+                  "spreading beyond the inner edges on soft contacts, and friction.");
+  j["notes"] = notes;
+  j["dem"] = r.dem.to_json();
+  j["fem"] = r.fem.to_json();
+  write_json(opt.out_dir + "/comparison.json", j);
+  write_comparison_report(opt.out_dir);
+  return out;
+}
+
+}  // namespace straw::comparison
