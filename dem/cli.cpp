@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 
@@ -36,6 +37,13 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, b
               r.predicted_E_eq6_Pa * 1e-9, r.kinetic_energy_ratio, out.c_str());
 }
 
+/// CPU time of this thread: the machine is shared, wall time would measure the neighbours too.
+double thread_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 struct BenchLine {
   std::string label;
   long bonds;
@@ -47,15 +55,15 @@ BenchLine bench_steps(const DemBendingCase& c, const std::string& label, long st
   ThreePointBending rig(c);
   rig.start_loading();
   System& s = rig.system();
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_s();
   for (long i = 0; i < steps; ++i) s.step();
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double dt = thread_cpu_s() - t0;
   return {label, static_cast<long>(s.bonds.size()), steps, dt};
 }
 
 void bench(const std::string& path, long steps, bool full) {
   const DemBendingCase base = load_dem_bending_case(path);
-  std::printf("straw bench dem: case %s, %ld steps of loading per model, one thread\n", path.c_str(), steps);
+  std::printf("straw bench dem: case %s, %ld steps of loading per model, one thread, CPU time\n", path.c_str(), steps);
   std::printf("%-28s %8s %12s %14s %10s\n", "model", "bonds", "steps/s", "bond upd/s", "dt_s");
   for (Topology t : {Topology::axis, Topology::contact, Topology::fully_bonded}) {
     DemBendingCase c = base;
@@ -75,9 +83,11 @@ void bench(const std::string& path, long steps, bool full) {
     auto m = std::make_shared<StrawModel>(*base.model);
     m->topology = t;
     c.model = m;
+    const double t0 = thread_cpu_s();
     const DemBendingResult r = run_dem_bending_test(c);
-    std::printf("  %-8s %8ld steps  %.3f s  (%.4g steps/s, %.4g bond upd/s)  E_eq6 %.4g GPa  KE ratio %.2g\n",
-                to_string(t).c_str(), r.steps, r.wall_s, r.steps / r.wall_s, r.bonds_total * r.steps / r.wall_s,
+    const double cpu = thread_cpu_s() - t0;
+    std::printf("  %-8s %8ld steps  CPU %.3f s (wall %.3f s)  %.4g steps/s  %.4g bond upd/s  E_eq6 %.4g GPa  KE ratio %.2g\n",
+                to_string(t).c_str(), r.steps, cpu, r.wall_s, r.steps / cpu, r.bonds_total * r.steps / cpu,
                 r.E_eq6_Pa * 1e-9, r.kinetic_energy_ratio);
   }
 }

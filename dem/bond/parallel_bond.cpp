@@ -1,5 +1,6 @@
 #include "parallel_bond.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -19,6 +20,8 @@ ParallelBondLaw::ParallelBondLaw(const BondParameters& p, BondPairing pairing) :
   const double R = p.disk_radius_m;
   A_ = std::numbers::pi * R * R;                 // Eq. 2
   J_ = 0.5 * std::numbers::pi * R * R * R * R;   // Eq. 3
+  inv_A_ = 1.0 / A_;
+  R_over_J_ = R / J_;
   kn_A_ = p.normal_stiffness_per_area_N_per_m3 * A_;
   ks_A_ = p.shear_stiffness_per_area_N_per_m3 * A_;
   if (pairing == BondPairing::potyondy_cundall) {
@@ -30,14 +33,17 @@ ParallelBondLaw::ParallelBondLaw(const BondParameters& p, BondPairing pairing) :
   }
 }
 
-BondStress ParallelBondLaw::stresses(double tension, double shear, double bending, double twist) const {
-  const double R = p_.disk_radius_m;
-  return {tension / A_ + 2.0 * std::abs(bending) * R / J_,  // Eq. 4
-          std::abs(shear) / A_ + std::abs(twist) * R / J_};  // Eq. 5, torsion T R / J
-}
-
 bool ParallelBondLaw::breaks(const BondStress& s) const {
   return s.sigma_max_Pa > p_.critical_normal_stress_Pa || s.tau_max_Pa > p_.critical_shear_stress_Pa;
+}
+
+int BondSet::point_index(int body, const Vec3& local) {
+  for (std::size_t k = point_body.size(); k-- > 0;)  // recent points first: builders add in order
+    if (point_body[k] == body && point_local[k] == local) return static_cast<int>(k);
+  point_body.push_back(body);
+  point_local.push_back(local);
+  point_arm.push_back(Vec3::Zero());
+  return static_cast<int>(point_body.size()) - 1;
 }
 
 void BondSet::add(int a, int b, const Vec3& pa, const Vec3& pb, const std::vector<RigidBody>& bodies, int t) {
@@ -47,6 +53,8 @@ void BondSet::add(int a, int b, const Vec3& pa, const Vec3& pb, const std::vecto
   if (!(d.norm() > 0)) throw std::invalid_argument("BondSet::add: coincident anchors");
   body_a.push_back(a);
   body_b.push_back(b);
+  point_a.push_back(point_index(a, pa));
+  point_b.push_back(point_index(b, pb));
   anchor_a.push_back(pa);
   anchor_b.push_back(pb);
   force.push_back(Vec3::Zero());
@@ -60,25 +68,36 @@ int update_bonds(BondSet& B, const ParallelBondLaw& law, const std::vector<Rigid
                  const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force,
                  std::vector<Vec3>& torque) {
   int newly_broken = 0;
+  for (std::size_t p = 0; p < B.point_body.size(); ++p) B.point_arm[p] = R[B.point_body[p]] * B.point_local[p];
+  // A bond cannot break while a cheap upper bound of both stresses (Cauchy-Schwarz on
+  // |F|/A + |M| 2R/J, which bounds sigma and tau) stays below the lower strength: no square roots.
+  const double s_min = std::min(law.parameters().critical_normal_stress_Pa, law.parameters().critical_shear_stress_Pa);
+  const double inv_A = 1.0 / law.area(), two_R_J = 2.0 * law.parameters().disk_radius_m / law.polar_moment();
+  const double safe2 = 0.5 * s_min * s_min;
   const std::size_t n_bonds = B.size();
   for (std::size_t i = 0; i < n_bonds; ++i) {
     if (B.broken[i]) continue;
     const int a = B.body_a[i], b = B.body_b[i];
     const RigidBody& A = bodies[a];
     const RigidBody& Bd = bodies[b];
-    const Vec3 xa = A.x + R[a] * B.anchor_a[i];
-    const Vec3 xb = Bd.x + R[b] * B.anchor_b[i];
-    const Vec3 xc = 0.5 * (xa + xb);
-    const Vec3 n = (xb - xa).normalized();
+    const Vec3& arm_a = B.point_arm[B.point_a[i]];
+    const Vec3& arm_b = B.point_arm[B.point_b[i]];
+    const Vec3 d = (Bd.x + arm_b) - (A.x + arm_a);
+    const Vec3 n = d * (1.0 / std::sqrt(d.squaredNorm()));  // one division, not three
+    const Vec3 ra = arm_a + 0.5 * d, rb = arm_b - 0.5 * d;  // body centres -> bond centre
     // Rotate the stored loads with the bond: shortest arc from the old axis (Rodrigues with
     // k = n_old x n), then the mean spin of the two bodies about the axis (Cayley); both exact
     // rotations, shared by force and moment.
     const Vec3& n_old = B.axis[i];
     const Vec3 k = n_old.cross(n);
     const double c = n_old.dot(n);
-    const double inv_1c = 1.0 / (1.0 + c);
+    // The two divisions below sat on the critical path; within a step both arguments differ from
+    // their rest values by << 1e-6, where the series is exact to double precision.
+    const double e = 0.5 * (1.0 - c);  // 1/(1+c) = 0.5/(1-e)
+    const double inv_1c = e < 1e-6 ? 0.5 * (1.0 + e * (1.0 + e * (1.0 + e))) : 1.0 / (1.0 + c);
     const Vec3 tw = (0.25 * (A.w + Bd.w).dot(n) * dt) * n;  // half the twist angle along n
-    const double cay = 2.0 / (1.0 + tw.squaredNorm());
+    const double t2 = tw.squaredNorm();
+    const double cay = t2 < 1e-6 ? 2.0 * (1.0 - t2 * (1.0 - t2 * (1.0 - t2))) : 2.0 / (1.0 + t2);
     auto rotate = [&](const Vec3& v) {
       const Vec3 u = c * v + k.cross(v) + k * (k.dot(v) * inv_1c);
       const Vec3 au = tw.cross(u);
@@ -88,7 +107,6 @@ int update_bonds(BondSet& B, const ParallelBondLaw& law, const std::vector<Rigid
     Vec3 M = rotate(B.moment[i]);
     B.axis[i] = n;
     // Eq. 1: increments from the relative velocity at the bond centre and the relative spin.
-    const Vec3 ra = xc - A.x, rb = xc - Bd.x;
     const Vec3 v_rel = (Bd.v + Bd.w.cross(rb)) - (A.v + A.w.cross(ra));
     const Vec3 w_rel = Bd.w - A.w;
     const BondRates rate = bond_rates(law, n, v_rel, w_rel);
@@ -96,13 +114,15 @@ int update_bonds(BondSet& B, const ParallelBondLaw& law, const std::vector<Rigid
     M += dt * rate.moment_rate;
     B.force[i] = F;
     B.moment[i] = M;
-    // Eq. 4-5.
-    const double Fn = F.dot(n), Mn = M.dot(n);
-    const BondStress s = law.stresses(-Fn, (F - Fn * n).norm(), (M - Mn * n).norm(), Mn);
-    if (law.breaks(s)) {
-      B.broken[i] = 1;
-      ++newly_broken;
-      continue;
+    // Eq. 4-5 (exact check only when the cheap bound cannot exclude breakage).
+    if (F.squaredNorm() * inv_A * inv_A + M.squaredNorm() * two_R_J * two_R_J >= safe2) {
+      const double Fn = F.dot(n), Mn = M.dot(n);
+      const BondStress st = law.stresses(-Fn, (F - Fn * n).norm(), (M - Mn * n).norm(), Mn);
+      if (law.breaks(st)) {
+        B.broken[i] = 1;
+        ++newly_broken;
+        continue;
+      }
     }
     force[b] += F;
     torque[b] += rb.cross(F) + M;

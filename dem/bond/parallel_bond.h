@@ -13,6 +13,7 @@
 // of a circular section gives T R / J, which PFC uses, so the factor 2 is NOT applied.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -45,13 +46,17 @@ class ParallelBondLaw {
   BondPairing pairing() const { return pairing_; }
   const BondParameters& parameters() const { return p_; }
   /// Eq. 4-5 (twist term without the printed factor 2, see above).
-  BondStress stresses(double tension_N, double shear_N, double bending_Nm, double twist_Nm) const;
+  BondStress stresses(double tension_N, double shear_N, double bending_Nm, double twist_Nm) const {
+    return {tension_N * inv_A_ + 2.0 * std::abs(bending_Nm) * R_over_J_,  // Eq. 4 (2 M R / J = M R / I)
+            std::abs(shear_N) * inv_A_ + std::abs(twist_Nm) * R_over_J_};  // Eq. 5, torsion T R / J
+  }
   bool breaks(const BondStress& s) const;
 
  private:
   BondParameters p_;
   BondPairing pairing_;
   double A_, J_, kn_A_, ks_A_, k_bend_, k_twist_;
+  double inv_A_, R_over_J_;  // reciprocals: the stress check runs for every bond every step
 };
 
 /// Eq. 1 per unit time: the rates of the bond force and moment (on body b) for a relative velocity
@@ -72,6 +77,12 @@ inline BondRates bond_rates(const ParallelBondLaw& law, const Vec3& n, const Vec
 struct BondSet {
   std::vector<int> body_a, body_b;
   std::vector<Vec3> anchor_a, anchor_b;  // body frame
+  // Anchors shared by several bonds (a sphere centre carries ~15 of them) are transformed to the
+  // world once per step: point_a/point_b index the table of distinct (body, anchor) points.
+  std::vector<int> point_a, point_b;
+  std::vector<int> point_body;
+  std::vector<Vec3> point_local;
+  std::vector<Vec3> point_arm;           // work array: R * local, per step
   std::vector<Vec3> force;               // world, force on body b
   std::vector<Vec3> moment;              // world, moment on body b
   std::vector<Vec3> axis;                // world, last bond axis (a -> b)
@@ -79,6 +90,7 @@ struct BondSet {
   std::vector<int> tag;                  // user label (e.g. interface index)
 
   std::size_t size() const { return body_a.size(); }
+  int point_index(int body, const Vec3& local);
   /// Add an unloaded bond between the current positions of two anchors.
   void add(int a, int b, const Vec3& anchor_a_body, const Vec3& anchor_b_body,
            const std::vector<RigidBody>& bodies, int tag = 0);

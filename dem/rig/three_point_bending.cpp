@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -99,7 +100,7 @@ void ThreePointBending::check_blow_up(double work_in) const {
   if (case_.rig.gravity)
     for (const auto& b : system_.bodies) pe_released += b.mass * 9.81 * std::max(0.0, -b.x.z());
   const double budget = work_in + pe_released + system_.bond_energy();
-  if (!std::isfinite(ke) || ke > 10.0 * budget + 1e-12) {
+  if (!std::isfinite(ke) || !std::isfinite(budget) || ke > 10.0 * budget + 1e-12) {
     std::ostringstream o;
     o << "numerical blow-up at step " << system_.step_count << " (t = " << system_.time
       << " s): kinetic energy " << ke << " J exceeds the energy put in (" << budget
@@ -202,7 +203,11 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
       next_record += so.record_every_m;
       if (vtk_total > 1 && defl >= d_stop * vtk_written / (vtk_total - 1) && vtk_written < vtk_total) snapshot();
     }
-    if (defl >= d_stop) break;
+    if (!std::isfinite(defl) || defl >= d_stop) {
+      check_blow_up(work);  // a diverging run must not end as a "result"
+      if (!std::isfinite(defl)) check_blow_up(std::numeric_limits<double>::quiet_NaN());
+      break;
+    }
     if (ind_disp >= so.max_indenter_travel_m) {
       std::ostringstream o;
       o << case_.source << ": the indenter travelled " << ind_disp * 1e3 << " mm ([dem.solver] "

@@ -1,1 +1,184 @@
+// Case reading ([dem] errors name file, line and key), determinism, blow-up detection, CLI outputs.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "dem/dem_bending_test.h"
+#include "dem/model.h"
+#include "dem/rig/three_point_bending.h"
+
+using namespace straw;
+using namespace straw::dem;
+
+namespace {
+/// A short straw (20 units, 30 mm) on a 20 mm span: cheap, same physics as the paper case.
+std::string small_case(const std::string& topology = "axis", const std::string& extra_solver = "",
+                       const std::string& unit_extra = "", const std::string& materials_extra = "") {
+  std::ostringstream o;
+  o << "[specimen]\nouter_diameter_mm = 4.34\nwall_thickness_mm = 0.42\nlength_mm = 30\n"
+       "mass_per_length_kg_per_m = 1.67e-3\n"
+       "[rig]\nspan_mm = 20\nsupport_contact_length_mm = 5\nindenter_diameter_mm = 8\n"
+       "speed_mm_per_min = 10\n"
+       "[evaluation]\ndeflection_mm = 0.05\n"
+       "[dem]\ntopology = \"" << topology << "\"\n"
+       "[dem.unit]\nouter_diameter_mm = 4.34\ninner_diameter_mm = 2.34\nheight_mm = 1.5\n"
+       "sphere_diameter_mm = 2.0\nspheres_per_ring = 16\nlayers = 2\ncount = 20\n" << unit_extra <<
+       "[dem.bond]\ndisk_radius_mm = 2.11\nnormal_stiffness_per_area_N_per_m3 = 9.48e9\n"
+       "shear_stiffness_per_area_N_per_m3 = 4.67e9\ncritical_normal_stress_MPa = 50\n"
+       "critical_shear_stress_MPa = 25\n" << (topology == "axis" ? "" : "contact_radius_mm = 1.0\n") <<
+       "[dem.materials]\nstraw_shear_modulus_MPa = 1\nstraw_poisson_ratio = 0.4\n"
+       "steel_shear_modulus_GPa = 10\nsteel_poisson_ratio = 0.3\nsteel_density_kg_per_m3 = 7800\n"
+       "straw_steel_restitution = 0.2\nstraw_steel_static_friction = 0.8\n"
+       "straw_steel_rolling_friction = 0.01\n" << materials_extra <<
+       "[dem.solver]\nloading_speed_mm_per_s = 5\nrecord_every_mm = 0.001\n" << extra_solver;
+  return o.str();
+}
+
+DemBendingCase parse(const std::string& text) {
+  auto f = CaseFile::parse(text, "case.toml");
+  f->check_top_level(known_case_sections());
+  return read_dem_bending_case(f->root());
+}
+
+void expect_input_error(const std::string& text, const std::string& field, int line) {
+  try {
+    parse(text);
+    FAIL() << "no error for " << field;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "case.toml");
+    EXPECT_NE(e.field().find(field), std::string::npos) << e.field() << " / " << e.what();
+    if (line > 0) EXPECT_EQ(e.line(), line) << e.what();
+  }
+}
+
+int line_of(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string l;
+  for (int n = 1; std::getline(in, l); ++n)
+    if (l.rfind(key, 0) == 0) return n;
+  return -1;
+}
+}  // namespace
+
+TEST(DemCase, PaperCaseReads) {
+  const DemBendingCase c = load_dem_bending_case(std::string(STRAW_SOURCE_DIR) + "/cases/paper/bending.toml");
+  EXPECT_DOUBLE_EQ(c.bond.disk_radius_m, 2.11e-3);
+  EXPECT_DOUBLE_EQ(c.bond.normal_stiffness_per_area_N_per_m3, 9.48e9);
+  EXPECT_DOUBLE_EQ(c.bond.shear_stiffness_per_area_N_per_m3, 4.67e9);
+  EXPECT_EQ(c.model->unit.units, 54);
+  EXPECT_EQ(c.model->unit.spheres_per_ring, 16);
+  EXPECT_DOUBLE_EQ(c.rig.span_m, 71e-3);
+  EXPECT_EQ(c.model->topology, Topology::contact);
+}
+
+TEST(DemCase, ErrorsNameFileLineAndKey) {
+  {
+    const std::string t = small_case("axis", "", "colour = 3\n");
+    expect_input_error(t, "colour", line_of(t, "colour"));
+  }
+  {
+    std::string t = small_case();
+    t.replace(t.find("straw_steel_restitution = 0.2"), 29, "straw_steel_restitution = 1.5");
+    expect_input_error(t, "straw_steel_restitution", line_of(t, "straw_steel_restitution"));
+  }
+  {
+    std::string t = small_case();
+    t.replace(t.find("sphere_diameter_mm = 2.0"), 24, "sphere_diameter_mm = -2.0");
+    expect_input_error(t, "sphere_diameter_mm", line_of(t, "sphere_diameter_mm"));
+  }
+  {
+    std::string t = small_case();
+    t.replace(t.find("straw_poisson_ratio = 0.4"), 25, "straw_poisson_ratio = 0.6");
+    expect_input_error(t, "straw_poisson_ratio", line_of(t, "straw_poisson_ratio"));
+  }
+  {
+    std::string t = small_case();
+    t.replace(t.find("topology = \"axis\""), 17, "topology = \"ring\"");
+    expect_input_error(t, "topology", line_of(t, "topology"));
+  }
+  expect_input_error(small_case("axis", "", "", "contact_radius_mm = 1.0\n"), "contact_radius_mm", 0);
+  expect_input_error(small_case("axis", "", "", "straw_straw_contact = true\n"), "straw_straw_restitution", 0);
+  {
+    std::string t = small_case();
+    t.replace(t.find("count = 20"), 10, "count = 10");  // 15 mm straw, 20 mm span
+    EXPECT_THROW(run_dem_bending_test(parse(t)), InputError);
+  }
+}
+
+TEST(DemRun, SameCaseTwiceIsBitwiseIdentical) {
+  const DemBendingCase c = parse(small_case("axis"));
+  const DemBendingResult a = run_dem_bending_test(c), b = run_dem_bending_test(c);
+  ASSERT_GT(a.force_N.size(), 10u);
+  EXPECT_EQ(a.force_N, b.force_N);
+  EXPECT_EQ(a.centreline_deflection_m, b.centreline_deflection_m);
+  EXPECT_EQ(a.indenter_displacement_m, b.indenter_displacement_m);
+  EXPECT_EQ(a.slope_N_per_m, b.slope_N_per_m);
+  EXPECT_EQ(a.steps, b.steps);
+  // The contact topology too (many bonds, sphere-sphere contacts on): 400 steps, full state.
+  const DemBendingCase cc = parse(small_case("contact", "", "",
+      "straw_straw_contact = true\nstraw_straw_restitution = 0.2\nstraw_straw_static_friction = 0.5\n"
+      "straw_straw_rolling_friction = 0.01\n"));
+  ThreePointBending r1(cc), r2(cc);
+  r1.start_loading();
+  r2.start_loading();
+  for (int i = 0; i < 400; ++i) {
+    r1.system().step();
+    r2.system().step();
+  }
+  for (std::size_t i = 0; i < r1.system().bodies.size(); ++i) {
+    EXPECT_EQ(r1.system().bodies[i].x, r2.system().bodies[i].x);
+    EXPECT_EQ(r1.system().bodies[i].q.coeffs(), r2.system().bodies[i].q.coeffs());
+  }
+  EXPECT_EQ(r1.system().bonds.force, r2.system().bonds.force);
+}
+
+TEST(DemRun, BlowUpIsDetectedAndNamesTheStep) {
+  const DemBendingCase c = parse(small_case("axis", "time_step_s = 2e-5\n"));
+  try {
+    run_dem_bending_test(c);
+    FAIL() << "no blow-up detected";
+  } catch (const std::runtime_error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("blow-up"), std::string::npos) << w;
+    EXPECT_NE(w.find("dt = 2e-05 s"), std::string::npos) << w;
+  }
+}
+
+TEST(DemRun, GravitySettlesBeforeLoading) {
+  const DemBendingCase c = parse(small_case("axis", "settle_time_s = 0.01\n"));
+  auto rig = std::make_shared<Rig>(c.rig);
+  DemBendingCase g = c;
+  g.rig.gravity = true;
+  const DemBendingResult r = run_dem_bending_test(g);
+  const DemBendingResult r0 = run_dem_bending_test(c);
+  EXPECT_GT(r.slope_N_per_m, 0);
+  // Self-weight is small against the 0.05 mm evaluation; the slope stays within 10 %.
+  EXPECT_NEAR(r.slope_N_per_m, r0.slope_N_per_m, 0.1 * r0.slope_N_per_m);
+}
+
+TEST(DemCli, WritesCsvJsonAndVtk) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "straw_dem_cli_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "c.toml") << small_case("axis", "vtk_snapshots = 2\n");
+  }
+  const std::string cmd = std::string(STRAW_BINARY) + " dem " + (dir / "c.toml").string() + " --out " +
+                          (dir / "out").string() + " --quiet > " + (dir / "log.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream csv(dir / "out/force_displacement.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "time_s,indenter_displacement_mm,centreline_deflection_mm,force_N,kinetic_energy_J,bond_energy_J");
+  std::ifstream js(dir / "out/summary.json");
+  const auto j = nlohmann::json::parse(js);
+  for (const char* k : {"slope_N_per_mm", "E_eq6_GPa", "span_mm", "bonds_per_interface", "dt_s", "steps", "wall_s",
+                        "slope_indenter_N_per_mm", "E_eq6_indenter_GPa", "kinetic_energy_ratio"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(fs::exists(dir / "out/vtk/particles_000.vtk"));
+  EXPECT_TRUE(fs::exists(dir / "out/vtk/bonds_001.vtk"));
+}
