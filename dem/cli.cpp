@@ -15,13 +15,16 @@ namespace straw::dem {
 
 namespace {
 
-void run_case(const std::string& path, const std::string& out, bool rig_speed, bool quiet) {
+void run_case(const std::string& path, const std::string& out, bool rig_speed, double speed_scale, bool quiet) {
   DemBendingCase c = load_dem_bending_case(path);
-  if (rig_speed) {
-    auto s = std::make_shared<SolverSettings>(*c.solver);
-    s->loading_speed_m_per_s.reset();  // the laboratory's speed from [rig]
-    c.solver = s;
+  auto s = std::make_shared<SolverSettings>(*c.solver);
+  if (rig_speed) s->loading_speed_m_per_s.reset();  // the laboratory's speed from [rig]
+  if (speed_scale != 1.0) {  // rate studies: the same case at a scaled speed
+    const double v = s->loading_speed_m_per_s ? *s->loading_speed_m_per_s : c.rig.speed_m_per_s;
+    s->loading_speed_m_per_s = v * speed_scale;
+    if (s->ramp_time_s) s->ramp_time_s = *s->ramp_time_s / speed_scale;
   }
+  c.solver = s;
   RunOptions o;
   o.output_dir = out;
   o.progress = !quiet;
@@ -98,11 +101,13 @@ void register_commands(CLI::App& app, CLI::App& bench_app) {
   auto* cmd = app.add_subcommand("dem", "Run one DEM three-point bending test");
   static std::string case_path, out_dir = "out/dem";
   static bool rig_speed = false, quiet = false;
+  static double speed_scale = 1.0;
   cmd->add_option("case", case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/)");
   cmd->add_flag("--rig-speed", rig_speed, "load at the rig's speed ([rig] speed_mm_per_min), e.g. 10 mm/min");
+  cmd->add_option("--speed-scale", speed_scale, "multiply the loading speed (rate studies)")->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", quiet, "no progress line");
-  cmd->callback([] { run_case(case_path, out_dir, rig_speed, quiet); });
+  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet); });
 
   auto* b = bench_app.add_subcommand("dem", "DEM engine: steps/s and bond updates/s");
   static std::string bench_case = "cases/paper/bending.toml";

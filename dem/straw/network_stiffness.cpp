@@ -31,8 +31,13 @@ NetworkBeam network_beam(const System& s, const StrawLayout& layout, double h) {
     const Vec3 xa = s.bodies[s.bonds.body_a[i]].x + s.bodies[s.bonds.body_a[i]].rotation() * s.bonds.anchor_a[i];
     const Vec3 xb = s.bodies[s.bonds.body_b[i]].x + s.bodies[s.bonds.body_b[i]].rotation() * s.bonds.anchor_b[i];
     const double z = 0.5 * (xa + xb).z() - z0;
-    nb.EI_N_m2 += h * (law.axial_stiffness() * z * z + law.bending_stiffness());
-    nb.GA_N += h * law.shear_stiffness();
+    // An inclined bond (axis n) resists an axial (x) stretch with kn cos^2 + ks sin^2 and a
+    // vertical (z) slip with ks (1 - n_z^2) + kn n_z^2.
+    const Vec3 n = (xb - xa).normalized();
+    const double kx = law.axial_stiffness() * n.x() * n.x() + law.shear_stiffness() * (1 - n.x() * n.x());
+    const double kz = law.shear_stiffness() * (1 - n.z() * n.z()) + law.axial_stiffness() * n.z() * n.z();
+    nb.EI_N_m2 += h * (kx * z * z + law.bending_stiffness());
+    nb.GA_N += h * kz;
   }
   return nb;
 }

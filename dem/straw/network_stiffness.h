@@ -1,6 +1,7 @@
 // What beam a bond network should behave like: rigid units of pitch h joined across each
-// interface by bonds at section positions (y_i, z_i) give (bonds taken along the axis)
-//   EI_eff = h sum_i (k_n A z_i^2 + k_bend),   GA_eff = h sum_i k_s A   (bending about y).
+// interface by bonds at section positions (y_i, z_i) give (bonds along the axis)
+//   EI_eff = h sum_i (k_n A z_i^2 + k_bend),   GA_eff = h sum_i k_s A   (bending about y);
+// an inclined bond contributes its stiffness projected on x (stretch) and on z (slip).
 // Used to predict the slope of the bending test and compare it with the run.
 #pragma once
 

@@ -182,3 +182,30 @@ TEST(DemCli, WritesCsvJsonAndVtk) {
   EXPECT_TRUE(fs::exists(dir / "out/vtk/particles_000.vtk"));
   EXPECT_TRUE(fs::exists(dir / "out/vtk/bonds_001.vtk"));
 }
+
+TEST(DemStraw, TopologiesReportTheirBondCountsAndConserveMass) {
+  for (const char* topo : {"axis", "contact", "fully_bonded"}) {
+    const DemBendingCase c = parse(small_case(topo));
+    ThreePointBending rig(c);
+    const StrawLayout& L = rig.layout();
+    double mass = 0;
+    for (const auto& b : rig.system().bodies) mass += b.mass;
+    EXPECT_NEAR(mass, 1.67e-3 * 30e-3, 1e-12) << topo;  // Eq. 8: the specimen's mass per length
+    ASSERT_EQ(L.bonds_per_interface.size(), 19u);
+    for (int n : L.bonds_per_interface) EXPECT_EQ(n, L.bonds_per_interface[0]) << topo;
+    const std::string t = topo;
+    if (t == "axis") EXPECT_EQ(L.bonds_per_interface[0], 1);
+    // Ring of 16 on 1.67 mm, layers 0.75 mm apart: pairs closer than 2 mm across an interface are
+    // 5 per sphere between facing layers and 5 per sphere between like layers 1.5 mm apart.
+    if (t == "contact") EXPECT_EQ(L.bonds_per_interface[0], 16 * 5 * 3);
+    if (t == "fully_bonded") {
+      ASSERT_EQ(L.bonds_inside_unit.size(), 20u);
+      EXPECT_GT(L.bonds_inside_unit[0], 0);
+      EXPECT_EQ(rig.system().bodies.size(), 20u * 32u);
+      // The wall is free to deform: a few hundred loading steps run without blow-up.
+      rig.start_loading();
+      for (int i = 0; i < 300; ++i) rig.system().step();
+      EXPECT_TRUE(std::isfinite(rig.system().kinetic_energy()));
+    }
+  }
+}
