@@ -47,7 +47,10 @@ Vec3 System::sphere_position(int s) const {
 bool System::candidates_stale() const {
   double moved = 0;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const double angle = bodies[i].q.angularDistance(ref_q_[i]);
+    // Rotation angle since the rebuild, bounded from above without trigonometry:
+    // angle = 2 asin|v| <= 2.1 |v| for |v| <= 0.5 (v: vector part of q q_ref^-1).
+    const double v = (bodies[i].q * ref_q_[i].conjugate()).vec().norm();
+    const double angle = v <= 0.5 ? 2.1 * v : M_PI;
     moved = std::max(moved, (bodies[i].x - ref_x_[i]).norm() + angle * body_extent_[i]);
   }
   double wall_moved = 0;
