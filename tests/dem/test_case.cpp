@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "dem/dem_bending_test.h"
 #include "dem/model.h"
@@ -208,4 +209,16 @@ TEST(DemStraw, TopologiesReportTheirBondCountsAndConserveMass) {
       EXPECT_TRUE(std::isfinite(rig.system().kinetic_energy()));
     }
   }
+}
+
+TEST(DemRun, ConcurrentRunsInThreadsMatchASerialRun) {
+  const DemBendingCase c = parse(small_case("axis"));
+  const DemBendingResult serial = run_dem_bending_test(c);
+  DemBendingResult a, b;
+  std::thread ta([&] { a = run_dem_bending_test(c); });
+  std::thread tb([&] { b = run_dem_bending_test(c); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a.force_N, serial.force_N);
+  EXPECT_EQ(b.force_N, serial.force_N);
 }
