@@ -51,7 +51,8 @@ struct SolverSettings {
   std::optional<double> time_step_s;          // fixed step; otherwise dt_safety x critical estimate
   double dt_safety = 0.3;
   double local_damping = 0.7;                 // Cundall alpha
-  std::optional<double> loading_speed_m_per_s;  // quasi-static speed; empty: the rig's speed
+  std::optional<double> loading_speed_m_per_s;  // quasi-static speed; empty: loading_periods or the rig's
+  std::optional<double> loading_periods;        // speed = stop deflection / (N T1): for parameter sweeps
   double stop_deflection_factor = 1.2;        // stop at this x the evaluation deflection
   double max_indenter_travel_m = 4e-3;        // safety stop (error if the deflection is not reached)
   double record_every_m = 2e-6;               // indenter travel between recorded points

@@ -98,6 +98,9 @@ DemBendingCase read_dem_bending_case(const Table& root) {
     solver->dt_safety = s->number_or("dt_safety", solver->dt_safety, Bounds{0.0, 1.0, true, false});
     solver->local_damping = s->number_or("local_damping", solver->local_damping, fraction_open);
     if (auto v = s->optional_number("loading_speed_mm_per_s", positive)) solver->loading_speed_m_per_s = 1e-3 * *v;
+    solver->loading_periods = s->optional_number("loading_periods", positive);
+    if (solver->loading_periods && solver->loading_speed_m_per_s)
+      s->fail("loading_periods", "give either loading_speed_mm_per_s or loading_periods, not both");
     solver->stop_deflection_factor =
         s->number_or("stop_deflection_factor", solver->stop_deflection_factor, Bounds{1.0, 100.0, false, false});
     solver->max_indenter_travel_m = 1e-3 * s->number_or("max_indenter_travel_mm", 4.0, positive);

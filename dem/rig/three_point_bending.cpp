@@ -70,8 +70,26 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   w_max_ = est.omega_max;
   s.dt = so.time_step_s ? *so.time_step_s : so.dt_safety * std::min(dt_rayleigh_, dt_bond_);
   s.local_damping = so.local_damping;
-  speed_ = so.loading_speed_m_per_s ? *so.loading_speed_m_per_s : c.rig.speed_m_per_s;
   s.initialise();
+
+  // The bond network as a beam: the run's prediction and its first bending period T1.
+  if (m.topology != Topology::fully_bonded) {
+    beam_ = network_beam(s, layout_, m.unit.height_m);
+    const double L = c.rig.span_m;
+    t1_ = 2.0 / std::numbers::pi * L * L * std::sqrt(c.specimen.mass_per_length_kg_per_m / beam_.EI_N_m2);
+  }
+  if (so.loading_speed_m_per_s) {
+    speed_ = *so.loading_speed_m_per_s;
+  } else if (so.loading_periods) {
+    // Sweeps: the centreline's stop deflection over N first bending periods (the indenter travels
+    // further, so the loading lasts longer than N T1).
+    if (!(t1_ > 0))
+      throw InputError(c.source, 0, "[dem.solver] loading_periods",
+                       "needs the straw's first bending period, which the fully bonded topology does not predict");
+    speed_ = so.stop_deflection_factor * c.evaluation.deflection_m / (*so.loading_periods * t1_);
+  } else {
+    speed_ = c.rig.speed_m_per_s;
+  }
 }
 
 double ThreePointBending::raw_deflection() const {
@@ -157,14 +175,11 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   r.omega_bond_max_rad_per_s = w_max_;
   r.loading_speed_m_per_s = speed_;
   const double I_eq7 = annulus_second_moment(case_.specimen.outer_diameter_m, case_.specimen.wall_thickness_m);
-  if (case_.model->topology != Topology::fully_bonded) {
-    const NetworkBeam nb = network_beam(s, layout_, case_.model->unit.height_m);
-    r.predicted_EI_N_m2 = nb.EI_N_m2;
-    r.predicted_slope_N_per_m = nb.slope_N_per_m(case_.rig.span_m);
+  if (t1_ > 0) {
+    r.predicted_EI_N_m2 = beam_.EI_N_m2;
+    r.predicted_slope_N_per_m = beam_.slope_N_per_m(case_.rig.span_m);
     r.predicted_E_eq6_Pa = modulus_eq6(r.predicted_slope_N_per_m, case_.rig.span_m, I_eq7);
-    const double L = case_.rig.span_m;
-    r.first_bending_period_s =
-        2.0 / std::numbers::pi * L * L * std::sqrt(case_.specimen.mass_per_length_kg_per_m / nb.EI_N_m2);
+    r.first_bending_period_s = t1_;
   }
 
   start_loading();

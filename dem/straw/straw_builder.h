@@ -14,8 +14,7 @@ namespace straw::dem {
 struct StrawLayout {
   std::vector<std::vector<int>> unit_bodies;  // bodies of each unit (one for clumped units)
   std::vector<double> unit_x;                 // axial position of each unit's centre
-  std::vector<int> bonds_per_interface;       // bonds between unit k and k+1 (plus, for the fully
-                                              // bonded wall, those inside unit k+1: see below)
+  std::vector<int> bonds_per_interface;       // bonds between unit k and k+1
   std::vector<int> bonds_inside_unit;         // fully bonded only: bonds within each unit
   double unit_volume_m3 = 0;                  // volume of the sphere union of one unit
   double density_kg_per_m3 = 0;               // Eq. 8

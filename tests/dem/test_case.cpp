@@ -222,3 +222,15 @@ TEST(DemRun, ConcurrentRunsInThreadsMatchASerialRun) {
   EXPECT_EQ(a.force_N, serial.force_N);
   EXPECT_EQ(b.force_N, serial.force_N);
 }
+
+TEST(DemCase, LoadingPeriodsSetTheSpeedFromT1) {
+  expect_input_error(small_case("axis", "loading_periods = 10\n"), "loading_periods", 0);  // both given
+  std::string t = small_case("axis", "loading_periods = 10\n");
+  t.replace(t.find("loading_speed_mm_per_s = 5\n"), 27, "");
+  const DemBendingCase c = parse(t);
+  ThreePointBending rig(c);
+  const DemBendingResult r = rig.run({});
+  ASSERT_GT(r.first_bending_period_s, 0);
+  EXPECT_NEAR(r.loading_speed_m_per_s, 1.2 * 0.05e-3 / (10 * r.first_bending_period_s), 1e-12);
+  EXPECT_GT(r.r_squared, 0.99);
+}
