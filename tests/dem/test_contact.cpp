@@ -86,3 +86,47 @@ TEST(HertzMindlin, RollingFrictionTorque) {
   EXPECT_NEAR(f.rolling_torque.y(), -0.01 * f.normal_force * 1e-3, 1e-15);
   EXPECT_NEAR(f.rolling_torque.x(), 0.0, 1e-20);
 }
+
+TEST(HertzMindlin, SphereSphereAndCylinderWallInTheSystem) {
+  // Two straw spheres overlapping by delta: the first step's impulse gives the Hertz force with
+  // R* = r/2; a sphere on the outside of a cylinder of radius R: R* = r R / (r + R).
+  const double r = 1e-3, delta = 5e-5, dt = 1e-9, m = 1e-6;
+  auto body = [&](const Vec3& x) {
+    RigidBody b;
+    b.mass = m;
+    b.principal_inertia = Vec3::Constant(0.4 * m * r * r);
+    b.x = x;
+    return b;
+  };
+  {
+    System s;
+    s.add_body(body(Vec3::Zero()));
+    s.add_body(body(Vec3(2 * r - delta, 0, 0)));
+    s.add_sphere(0, Vec3::Zero(), r);
+    s.add_sphere(1, Vec3::Zero(), r);
+    s.sphere_sphere.emplace(straw_mat, straw_mat, InteractionParameters{0.5, 0.5, 0.0});
+    s.dt = dt;
+    s.initialise();
+    s.step();
+    const double F = s.bodies[1].v.x() * m / dt;
+    const double expected = s.sphere_sphere->normal_elastic_force(delta, 0.5 * r);
+    const double Es = straw_mat.youngs_modulus() / (2 * (1 - 0.16));
+    EXPECT_NEAR(expected, 4.0 / 3.0 * Es * std::sqrt(0.5 * r) * std::pow(delta, 1.5), 1e-12 * expected);
+    EXPECT_NEAR(F, expected, 1e-9 * expected);
+    EXPECT_NEAR(s.bodies[0].v.x() * m / dt, -expected, 1e-9 * expected);
+  }
+  {
+    System s;
+    const double R = 4e-3;
+    s.add_body(body(Vec3(0, 0, R + r - delta)));
+    s.add_sphere(0, Vec3::Zero(), r);
+    s.walls.push_back(Wall::cylinder("indenter", Vec3::Zero(), Vec3::UnitY(), R));
+    s.sphere_wall.emplace(straw_mat, steel, InteractionParameters{0.5, 0.5, 0.0});
+    s.dt = dt;
+    s.initialise();
+    s.step();
+    const double expected = s.sphere_wall->normal_elastic_force(delta, r * R / (r + R));
+    EXPECT_NEAR(s.bodies[0].v.z() * m / dt, expected, 1e-9 * expected);
+    EXPECT_NEAR(s.walls[0].force.z(), -expected, 1e-9 * expected);
+  }
+}
