@@ -43,7 +43,6 @@ struct StrawModel {
   double steel_density_kg_per_m3 = 7800;
   InteractionParameters straw_steel{0.2, 0.8, 0.01};  // Table 1
   std::optional<InteractionParameters> straw_straw;   // sphere-sphere contacts between units (off if empty)
-  bool straw_straw_bonded = false;  // also between bonded units (the paper: bonds on top of Hertz-Mindlin)
   double support_edge_radius_m = 0.5e-3;              // rounding of the supports' inner edges
   int mass_integration_columns = 300;                 // grid of the sphere-union integration
 };

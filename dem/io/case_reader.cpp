@@ -90,12 +90,7 @@ DemBendingCase read_dem_bending_case(const Table& root) {
   model->steel.poisson_ratio = m.number("steel_poisson_ratio", poisson_ratio);
   model->steel_density_kg_per_m3 = m.number("steel_density_kg_per_m3", positive);
   model->straw_steel = read_interaction(m, "straw_steel");
-  if (m.boolean_or("straw_straw_contact", false)) {
-    model->straw_straw = read_interaction(m, "straw_straw");
-    model->straw_straw_bonded = m.boolean_or("straw_straw_bonded_contact", false);
-  } else if (m.has("straw_straw_bonded_contact")) {
-    m.fail("straw_straw_bonded_contact", "needs straw_straw_contact = true");
-  }
+  if (m.boolean_or("straw_straw_contact", false)) model->straw_straw = read_interaction(m, "straw_straw");
   m.finish();
 
   if (auto s = dem.optional_table("solver")) {

@@ -40,7 +40,6 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   System& s = system_;
   s.sphere_wall.emplace(m.straw, m.steel, m.straw_steel);
   if (m.straw_straw) s.sphere_sphere.emplace(m.straw, m.straw, *m.straw_straw);
-  s.skip_bonded_pairs = !m.straw_straw_bonded;
   // Supports: flat strips whose top touches the lowest sphere, inner edges at +-L/2, rounded.
   const double zs = layout_.z_bottom;
   s.walls.push_back(Wall::strip("support_left", Vec3(-half_span, 0, zs), Vec3::UnitZ(), Vec3::UnitX(),
