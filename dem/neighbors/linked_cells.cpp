@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace straw::dem {
 
@@ -22,6 +24,10 @@ void LinkedCells::find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
   Eigen::Vector3i dims;
   for (int k = 0; k < 3; ++k) dims[k] = std::max(1, static_cast<int>(std::floor((hi[k] - lo[k]) / h)) + 1);
   const long n_cells = static_cast<long>(dims[0]) * dims[1] * dims[2];
+  // Particles spread far apart only after a numerical blow-up: say so instead of allocating a huge grid.
+  if (n_cells > 64L * n + 1000000L)
+    throw std::runtime_error("linked cells: particles spread over " + std::to_string(n_cells) +
+                             " cells for " + std::to_string(n) + " spheres (numerical blow-up?)");
   head_.assign(n_cells, -1);
   next_.assign(n, -1);
   auto cell_of = [&](const Vec3& p) {
