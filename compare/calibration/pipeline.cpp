@@ -66,6 +66,22 @@ double modulus_of(const nlohmann::json& result, const std::string& where) {
   return result["E_GPa"].get<double>();
 }
 
+// Runs whose force-deflection line is not a clean quasi-static elastic response: the DEM's kinetic
+// energy ratio and the linearity of its fit (dem/dem_bending_test.h) say so.  Reported, never dropped.
+nlohmann::json quality_warnings(const std::vector<DesignRun>& design, const std::vector<nlohmann::json>& results) {
+  nlohmann::json w = nlohmann::json::array();
+  for (std::size_t i = 0; i < design.size(); ++i) {
+    if (!results[i].contains("dem")) continue;
+    const auto& d = results[i]["dem"];
+    const double ke = d.value("kinetic_energy_ratio", 0.0), r2 = d.value("r_squared", 1.0);
+    const int broken = d.value("broken_bonds", 0);
+    if (ke > 0.1 || r2 < 0.99 || broken > 0)
+      w.push_back({{"run", design[i].id}, {"kinetic_energy_ratio", ke}, {"r_squared", r2}, {"broken_bonds", broken},
+                   {"why", "not a clean quasi-static elastic response (KE/bond energy > 0.1, fit R^2 < 0.99 or broken bonds)"}});
+  }
+  return w;
+}
+
 DesignTable design_table(const std::vector<DesignRun>& design, const std::vector<CalibrationFactor>& f,
                          const std::vector<nlohmann::json>& results, const std::string& source) {
   DesignTable t;
@@ -253,14 +269,29 @@ nlohmann::json run_sensitivity(const PipelineOptions& o) {
       ser.y.push_back(r[1]);
     }
     p.series.push_back(ser);
+    // Section 3.2 quotes the modulus at the lowest and highest level of each sweep.
+    PlotSeries quoted;
+    quoted.label = "paper, section 3.2 (end values)";
+    quoted.style = "points";
+    const double lo_level = fac.sensitivity_levels.front(), hi_level = fac.sensitivity_levels.back();
+    if (fac.parameter == "disk_radius_mm" && lo_level == 1 && hi_level == 10) quoted.y = {0.0107, 0.6912};
+    if (fac.parameter == "normal_stiffness_per_area_N_per_m3" && lo_level == 1e6 && hi_level == 1e10) quoted.y = {0.0819, 4.6593};
+    if (fac.parameter == "shear_stiffness_per_area_N_per_m3" && lo_level == 1e6 && hi_level == 1e10) quoted.y = {0.1848, 3.1294};
+    if (!quoted.y.empty()) {
+      quoted.x = {lo_level, hi_level};
+      p.series.push_back(quoted);
+    }
     write_plot(stem + ".svg", p);
     write_plot(stem + ".png", p);
     double lo = 1e300, hi = -1e300;
     for (double y : ser.y) lo = std::min(lo, y), hi = std::max(hi, y);
-    panels.push_back({{"factor", fac.symbol}, {"csv", stem + ".csv"}, {"svg", stem + ".svg"},
-                      {"E_min_GPa", lo}, {"E_max_GPa", hi}});
+    nlohmann::json pj = {{"factor", fac.symbol}, {"csv", stem + ".csv"}, {"svg", stem + ".svg"},
+                         {"E_min_GPa", lo}, {"E_max_GPa", hi}};
+    if (!quoted.y.empty()) pj["paper_E_GPa_at_lowest_and_highest_level"] = quoted.y;
+    panels.push_back(pj);
   }
   summary["panels"] = panels;
+  summary["quality_warnings"] = quality_warnings(design, outcome.results);
   write_json(o.out_dir + "/sensitivity.json", summary);
   return summary;
 }
@@ -307,6 +338,7 @@ nlohmann::json run_bbd(const PipelineOptions& o) {
   write_json(o.out_dir + "/anova.json", j);
   write_file_atomic(o.out_dir + "/anova.txt", fit.report());
   summary["r_squared"] = fit.r_squared;
+  summary["quality_warnings"] = quality_warnings(design, outcome.results);
   summary["adeq_precision"] = fit.adeq_precision.to_json();
   summary["table4_csv"] = o.out_dir + "/table4.csv";
   write_json(o.out_dir + "/bbd.json", summary);
