@@ -14,14 +14,6 @@ target_link_libraries(straw_calibration PUBLIC straw_case straw_dem CLI11::CLI11
   nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(straw_calibration PRIVATE ${STRAW_WARNINGS})
 
-# The DEM engine's implementation is on its way (branch dem): until straw_dem has sources beyond
-# its command registration, the adapter reports that the engine is missing instead of failing to link.
-get_target_property(_straw_dem_sources straw_dem SOURCES)
-list(FILTER _straw_dem_sources EXCLUDE REGEX "cli\\.cpp$")
-if(_straw_dem_sources)
-  target_compile_definitions(straw_calibration PRIVATE STRAW_HAVE_DEM_ENGINE=1)
-endif()
-
 # Sweeps over MPI ranks (mpirun -np N straw bbd ...) when an MPI library is installed (deal.II pulls
 # in OpenMPI); otherwise sweeps use threads only.
 find_package(MPI COMPONENTS CXX QUIET)

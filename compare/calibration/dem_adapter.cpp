@@ -7,15 +7,9 @@
 
 #include "model.h"
 
-#ifdef STRAW_HAVE_DEM_ENGINE
 #include "dem/dem_bending_test.h"
-#endif
 
 namespace straw::calibration {
-
-#ifdef STRAW_HAVE_DEM_ENGINE
-
-bool dem_engine_available() { return true; }
 
 RunModel make_dem_model(const std::string& case_path) {
   auto base = std::make_shared<const dem::DemBendingCase>(dem::load_dem_bending_case(case_path));
@@ -35,17 +29,5 @@ RunModel make_dem_model(const std::string& case_path) {
     return nlohmann::json{{"E_GPa", r.E_eq6_Pa * 1e-9}, {"model", "dem"}, {"dem", summary}};
   };
 }
-
-#else
-
-bool dem_engine_available() { return false; }
-
-RunModel make_dem_model(const std::string&) {
-  throw std::runtime_error(
-      "the DEM engine (dem/) is not in this build yet: run_dem_bending_test has no implementation. "
-      "Use --model synthetic to exercise the calibration pipeline with the closed-form stand-in.");
-}
-
-#endif
 
 }  // namespace straw::calibration

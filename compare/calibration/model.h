@@ -21,7 +21,5 @@ double synthetic_modulus_GPa(double disk_radius_m, double k_nb, double k_tb);
 
 /// The DEM adapter (dem_adapter.cpp): the only place that calls the DEM engine.
 RunModel make_dem_model(const std::string& case_path);
-/// Whether the DEM engine is linked into this build.
-bool dem_engine_available();
 
 }  // namespace straw::calibration

@@ -9,3 +9,4 @@ straw_add_test(test_calibration_sweep SOURCES test_sweep.cpp LIBS straw_calibrat
 add_dependencies(test_calibration_sweep calibration_sweep_helper)
 target_compile_definitions(test_calibration_sweep PRIVATE SWEEP_HELPER="$<TARGET_FILE:calibration_sweep_helper>")
 straw_add_test(test_calibration_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS quick)
+straw_add_test(test_calibration_dem_adapter SOURCES test_dem_adapter.cpp LIBS straw_calibration straw_dem LABELS slow)
