@@ -74,6 +74,7 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   sy->add_option("--specimens", so->specimens, "specimens (3 tests each)");
   sy->add_option("--rate", so->sample_rate_hz, "sampling rate (Hz)");
   sy->add_option("--magnitude", so->magnitude, "position in the mechanism's range [0, 1] (default: drawn)");
+  sy->add_option("--strength", so->strength, "scale of the effect (1: the generator's ranges)");
   sy->add_option("--format", so->format, "plain | bluehill | semicolon")
       ->check(CLI::IsMember({"plain", "bluehill", "semicolon"}));
   sy->add_option("--out", *sout, "output folder")->required();
@@ -89,6 +90,7 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   ev->add_option("--per-class", eo->per_class, "series per class (null and each mechanism)");
   ev->add_option("--seed", eo->seed0, "first seed");
   ev->add_option("--specimens", eo->specimens, "specimens per series");
+  ev->add_option("--strength", eo->strength, "scale of the concealed effects (1: the generator's ranges)");
   ev->add_option("--classes", eo->classes, "classes to evaluate (default: null and all)")->delimiter(',');
   ev->add_option("--json", *eout, "write the result as JSON");
   ev->add_flag("--progress", eo->progress, "one line per series on stderr");

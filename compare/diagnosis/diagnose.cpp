@@ -185,6 +185,10 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
       }
     }
     if (best < 0) break;
+    for (const auto& c : d.candidates)
+      if (c.step == step && c.significant && c.id != d.candidates[best].id &&
+          c.delta_bic - d.candidates[best].delta_bic < 0.1 * std::abs(d.candidates[best].delta_bic))
+        d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr});
     chosen.push_back(d.candidates[best].id);
     current = std::move(best_fit);
     current_model = std::move(best_model);
@@ -327,6 +331,14 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
                     {"rmse_N", c.rmse_N}, {"extra_parameters", c.extra_parameters},
                     {"significant", c.significant}, {"note", c.note}});
   j["candidates"] = cand;
+  nlohmann::json comp = nlohmann::json::array();
+  for (const auto& c : d.competing)
+    comp.push_back({{"step", c.step}, {"chosen", c.chosen}, {"alternative", c.alternative},
+                    {"lr_chosen", c.lr_chosen}, {"lr_alternative", c.lr_alternative},
+                    {"statement", "the data do not separate " + c.chosen + " from " + c.alternative +
+                                      " (likelihood ratios " + std::to_string(c.lr_chosen) + " and " +
+                                      std::to_string(c.lr_alternative) + ")"}});
+  j["competing_explanations"] = comp;
   nlohmann::json idf = nlohmann::json::object();
   for (const auto& [id, st] : d.identifiability) idf[id] = st;
   j["identifiability"] = idf;

@@ -57,6 +57,10 @@ struct Diagnosis {
   FitResult before, after;
   std::vector<CandidateTest> candidates;
   std::vector<std::pair<std::string, std::string>> identifiability;  // id -> statement
+  // Significant alternatives that explain nearly as much as the one chosen at a step (their BIC
+  // gain within 10 % of the chosen one's): the data do not separate them.
+  struct Competitor { int step; std::string chosen, alternative; double lr_chosen, lr_alternative; };
+  std::vector<Competitor> competing;
   double structure_statistic = 0, structure_threshold = 0;
   int structure_bins = 0;
   bool unexplained = false;

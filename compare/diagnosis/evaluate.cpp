@@ -43,6 +43,7 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
       so.mechanism = r.classes[c];
       so.seed = o.seed0 + 1000 * c + static_cast<unsigned long>(k);
       so.specimens = o.specimens;
+      so.strength = o.strength;
       const auto syn = synthesize(so);
       const std::string dir = (fs::path(work) / (r.classes[c] + "_" + std::to_string(so.seed))).string();
       write_series(syn, dir, "plain");

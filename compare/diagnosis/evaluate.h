@@ -15,6 +15,7 @@ struct EvaluationOptions {
   int per_class = 5;
   unsigned long seed0 = 100000;  // series k of class c uses seed0 + 1000 c + k
   int specimens = 4;
+  double strength = 1;  // effect scale passed to the generator
   std::vector<std::string> classes;  // default: null + the catalogue
   std::string work_dir;              // where the series are written (and read back)
   DiagnoseOptions diagnose;

@@ -89,6 +89,8 @@ void write_report(const std::string& out) {
       << jnum(j["structure"]["statistic"]) << " &gt; " << jnum(j["structure"]["threshold"]) << " over "
       << j["structure"]["bins"] << " bins) that no mechanism of the catalogue explains.</p>";
 
+  for (const auto& c : j["competing_explanations"])
+    h << "<p><b>Not separable</b>: " << html_escape(c["statement"].get<std::string>()) << ".</p>";
   h << "<h2>Fit before and after</h2><table><tr><th></th><th>model</th><th>RMSE (N)</th><th>BIC</th>"
        "<th>log L</th><th>parameters</th></tr>";
   for (const char* k : {"fit_before", "fit_after"}) {

@@ -144,9 +144,13 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
   st.finish();
 
   bool skip = options.skip_bad_rows, after_peak = true;
+  double fraction = 1.0;
   if (auto a = root.optional_table("analysis")) {
     skip = a->boolean_or("skip_bad_rows", false) || skip;
     after_peak = a->boolean_or("exclude_after_peak", true);
+    fraction = a->number_or("end_at_force_fraction", 1.0, unit_interval_open_closed);
+    if (fraction < 1.0 && !after_peak)
+      a->fail("end_at_force_fraction", "needs exclude_after_peak = true");
     a->finish();
   }
 
@@ -200,14 +204,17 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     ti.analysed = r.size();
     if (after_peak) {
       const bool monotone = std::is_sorted(r.displacement_m.begin(), r.displacement_m.end());
-      const auto peak = std::max_element(r.force_N.begin(), r.force_N.end()) - r.force_N.begin();
-      if (monotone && static_cast<std::size_t>(peak) + 1 < r.size()) {
-        ti.analysed = static_cast<std::size_t>(peak) + 1;
-        char buf[200];
+      const double fmax = *std::max_element(r.force_N.begin(), r.force_N.end());
+      // The first sample reaching `fraction` of the maximum (the maximum itself by default).
+      std::size_t peak = 0;
+      while (r.force_N[peak] < fraction * fmax) ++peak;
+      if (monotone && peak + 1 < r.size()) {
+        ti.analysed = peak + 1;
+        char buf[240];
         std::snprintf(buf, sizeof buf,
-                      "%zu samples after the force maximum (%.4g N at %.4g mm) excluded: "
-                      "post-peak failure is outside the catalogue",
-                      r.size() - ti.analysed, r.force_N[peak], 1e3 * r.displacement_m[peak]);
+                      "%zu samples after the force first reaches %.3g of its maximum (%.4g N at "
+                      "%.4g mm) excluded: yield, post-peak failure are outside the catalogue",
+                      r.size() - ti.analysed, fraction, r.force_N[peak], 1e3 * r.displacement_m[peak]);
         ti.excluded_note = buf;
       }
     }

@@ -4,7 +4,10 @@
 //   [series]    name, material, note; optional data_dir (where the recordings are) and
 //               data_dir_relative_to = "series" (default) | "repository" (the folder holding .git)
 //   [analysis]  optional: exclude_after_peak (true: monotone-loading tests are analysed up to the
-//               force maximum, the post-failure part is reported as excluded), skip_bad_rows
+//               force maximum, the post-failure part is reported as excluded),
+//               end_at_force_fraction (0 < f <= 1, default 1: monotone tests end at the first
+//               sample reaching f x their maximum force, e.g. 0.8 for the pre-yield part),
+//               skip_bad_rows
 //   [[specimen]] id, outer_diameter_mm (in the loading direction), wall_thickness_mm (absent or 0:
 //               solid), length_mm (absent or 0: not recorded), optional width_mm (solid ellipse: diameter across the load)
 //   [[test]]    specimen, file, span_mm, indenter_diameter_mm (0: not known),

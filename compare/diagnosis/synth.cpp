@@ -124,6 +124,11 @@ SynthSeries synthesize(const SynthOptions& o) {
     const double e0 = (0.4 + 0.3 * rng.uniform(0, 1)) * eps_max;
     p = {e0, (3.0 - 1.5 * m) * eps_max};
   }
+  // Scale the size of the effect (not its position in parameter space, e.g. tau).
+  if (!p.empty() && o.strength != 1) {
+    if (o.mechanism == "damage") p[1] /= std::sqrt(o.strength);  // loss ~ (1/eps_d)^2
+    else p[0] *= o.strength;
+  }
   std::vector<std::string> ids;
   if (!null) ids.push_back(o.mechanism);
   SeriesModel model(truth_series, std::make_shared<ClosedFormBeam>(), ids);
@@ -188,7 +193,7 @@ SynthSeries synthesize(const SynthOptions& o) {
     sec.wall_m *= 1 + 0.01 * rng.normal(1.0);
     E.push_back(E_true[i] / 1e9);
   }
-  out.truth = {{"mechanism", o.mechanism}, {"magnitude", m},     {"parameters", params},
+  out.truth = {{"mechanism", o.mechanism}, {"magnitude", m}, {"strength", o.strength}, {"parameters", params},
                {"seed", o.seed},           {"E_true_GPa", E},   {"preload_N", preloads}};
   return out;
 }

@@ -25,6 +25,7 @@ struct SynthOptions {
   int specimens = 4;
   double sample_rate_hz = 20;
   double magnitude = -1;           // position in the mechanism's range [0, 1]; < 0: drawn
+  double strength = 1;             // scales the effect (1: the ranges below; 0.3: 30 % of them)
   std::string format = "plain";    // plain | bluehill | semicolon (exercises the readers)
 };
 
