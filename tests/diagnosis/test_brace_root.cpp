@@ -18,7 +18,8 @@ TEST(Diagnose, RealBraceRootsEndToEnd) {
   try {
     s = read_series(series.string());
   } catch (const straw::InputError& e) {
-    if (std::string(e.what()).find("recording not found") != std::string::npos)
+    const std::string w = e.what();
+    if (w.find("recording not found") != std::string::npos || w.find("no repository") != std::string::npos)
       GTEST_SKIP() << "shared data not available: " << e.what();
     throw;
   }
