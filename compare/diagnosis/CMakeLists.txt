@@ -1,5 +1,5 @@
 # Recordings and mismatch diagnosis (needs beam theory only).
 add_library(straw_diagnosis
   recording.cpp series.cpp model.cpp fit.cpp diagnose.cpp report.cpp synth.cpp evaluate.cpp cli.cpp)
-target_link_libraries(straw_diagnosis PUBLIC straw_case straw_beam CLI11::CLI11 GSL::gsl Eigen3::Eigen)
+target_link_libraries(straw_diagnosis PUBLIC straw_case straw_beam CLI11::CLI11 GSL::gsl Eigen3::Eigen Threads::Threads)
 target_compile_options(straw_diagnosis PRIVATE ${STRAW_WARNINGS})

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sys/resource.h>
 
 #include "diagnose.h"
 #include "evaluate.h"
@@ -111,6 +112,9 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     o.specimens = std::max(1, *nrec / 3);
     const std::string dir = (fs::temp_directory_path() / "straw_bench_diagnose").string();
     write_series(synthesize(o), dir + "/series", "plain");
+    rusage u0{};
+    getrusage(RUSAGE_SELF, &u0);
+    const double cpu0 = u0.ru_utime.tv_sec + u0.ru_stime.tv_sec + 1e-6 * (u0.ru_utime.tv_usec + u0.ru_stime.tv_usec);
     const auto t0 = std::chrono::steady_clock::now();
     const Series s = read_series(dir + "/series");
     const Diagnosis d = diagnose(s);
@@ -118,8 +122,16 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     write_report(dir + "/out");
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     print_summary(d);
+    // CPU time of this process and of the gnuplot children: the wall time on a shared machine
+    // depends on its load, the CPU time does not.
+    auto cpu = [](int who) {
+      rusage u{};
+      getrusage(who, &u);
+      return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    };
     std::cout << "bench diagnose: " << s.tests.size() << " recordings, " << d.before.n_points
-              << " samples: " << sec << " s (read + diagnose + report)\n";
+              << " samples: wall " << sec << " s (read + diagnose + report), CPU "
+              << cpu(RUSAGE_SELF) - cpu0 + cpu(RUSAGE_CHILDREN) << " s, 2 threads\n";
   });
 }
 

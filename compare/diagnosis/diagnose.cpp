@@ -1,6 +1,8 @@
 #include "diagnose.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -124,6 +126,7 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
     int best = -1;
     FitResult best_fit;
     std::unique_ptr<SeriesModel> best_model;
+    std::vector<std::string> trial;
     for (const auto& id : testable) {
       if (std::find(chosen.begin(), chosen.end(), id) != chosen.end()) continue;
       // After the first step only mechanisms that improved the baseline on their own are tried
@@ -132,10 +135,33 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
             return c.step == 1 && c.id == id && c.significant;
           }))
         continue;
+      trial.push_back(id);
+    }
+    // The fits of one step are independent: run them on `threads` workers, results by index so
+    // that the selection below is the same whatever the thread count.
+    std::vector<FitResult> fits(trial.size());
+    std::vector<std::unique_ptr<SeriesModel>> models(trial.size());
+    {
+      std::atomic<std::size_t> next{0};
+      auto work = [&] {
+        for (std::size_t k; (k = next++) < trial.size();) {
+          auto ids = chosen;
+          ids.push_back(trial[k]);
+          fits[k] = fit_with(s, ids, current.theta, *current_model, beam, o.fit, models[k]);
+        }
+      };
+      const unsigned nt = std::max(1u, std::min<unsigned>(o.threads, static_cast<unsigned>(trial.size())));
+      std::vector<std::thread> pool;
+      for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
+      work();
+      for (auto& t : pool) t.join();
+    }
+    for (std::size_t k = 0; k < trial.size(); ++k) {
+      const std::string& id = trial[k];
       auto ids = chosen;
       ids.push_back(id);
-      std::unique_ptr<SeriesModel> m;
-      FitResult r = fit_with(s, ids, current.theta, *current_model, beam, o.fit, m);
+      std::unique_ptr<SeriesModel> m = std::move(models[k]);
+      FitResult r = std::move(fits[k]);
       CandidateTest c;
       c.step = step;
       c.id = id;

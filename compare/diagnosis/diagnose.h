@@ -32,6 +32,7 @@ struct DiagnoseOptions {
   // After the first step, try again only the mechanisms that were significant on their own
   // (keeps the search linear in the catalogue); false: every testable mechanism at every step.
   bool prune_after_first_step = true;
+  unsigned threads = 2;  // candidate fits of a step run in parallel (results do not depend on it)
   std::vector<std::string> candidates;  // default: the whole catalogue
   FitOptions fit;
 };

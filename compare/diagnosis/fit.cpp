@@ -1,6 +1,7 @@
 #include "fit.h"
 
 #include <algorithm>
+#include <mutex>
 #include <cmath>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
@@ -213,7 +214,10 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   gsl_vector* x0 = gsl_vector_alloc(np);
   for (std::size_t k = 0; k < np; ++k) gsl_vector_set(x0, k, start[k]);
 
-  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  // GSL's default handler aborts; failures are read from status codes instead.  Set once, before
+  // any thread fits (the handler is process-wide), and never restored.
+  static std::once_flag once;
+  std::call_once(once, [] { gsl_set_error_handler_off(); });
   FitResult r;
   r.mechanisms = model.mechanisms();
   int status = gsl_multifit_nlinear_init(x0, &fdf, w);
@@ -252,7 +256,6 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
             gsl_matrix_get(cov, a, b) * s2;
   }
   gsl_matrix_free(cov);
-  gsl_set_error_handler(old);
   gsl_vector_free(x0);
   gsl_multifit_nlinear_free(w);
   return r;

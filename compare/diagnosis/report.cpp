@@ -1,6 +1,9 @@
 // The HTML report of a diagnosis, drawn from DIR/diagnosis.json and DIR/curves.csv only, so that
 // it can be rebuilt without re-running the diagnosis (`straw diagnose-report DIR`).
+#include <array>
+#include <atomic>
 #include <cmath>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -146,7 +149,11 @@ void write_report(const std::string& out) {
   h << "</ul>";
 
   h << "<h2>Curves and residuals</h2><div class=\"plots\">";
-  for (std::size_t t = 0; t < ntests; ++t) {
+  // Two gnuplot processes at a time (the plots are independent).
+  std::vector<std::string> svg(2 * ntests);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+  for (std::size_t t; (t = next++) < ntests;) {
     const auto& r = rows[t];
     const std::size_t step = std::max<std::size_t>(1, r.size() / 400);
     Plot fd, res;
@@ -179,8 +186,14 @@ void write_report(const std::string& out) {
     }
     fd.series = {meas, base, fin};
     res.series = {rb, rf};
-    h << "<div>" << render_svg(fd) << "</div><div>" << render_svg(res) << "</div>";
+    svg[2 * t] = render_svg(fd);
+    svg[2 * t + 1] = render_svg(res);
   }
+  };
+  std::thread helper(work);
+  work();
+  helper.join();
+  for (const auto& v : svg) h << "<div>" << v << "</div>";
   h << "</div></body></html>\n";
   write_file_atomic((fs::path(out) / "report.html").string(), h.str());
 }
