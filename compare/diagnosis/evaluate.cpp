@@ -1,5 +1,6 @@
 #include "evaluate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -50,12 +51,20 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
       const Series s = read_series(dir);  // through the reader, as a user's series would go
       const Diagnosis d = diagnose(s, o.diagnose);
       const std::string label = diagnosis_label(d.missing_physics);
-      const std::string want = r.classes[c] == "null" ? "none" : r.classes[c];
+      // A class "a+b" is named correctly when exactly {a, b} is named, in any order.
+      std::vector<std::string> want_set, got = d.missing_physics;
+      for (std::size_t a0 = 0, b0; r.classes[c] != "null" && a0 <= r.classes[c].size(); a0 = b0 + 1) {
+        b0 = r.classes[c].find('+', a0);
+        if (b0 == std::string::npos) b0 = r.classes[c].size();
+        want_set.push_back(r.classes[c].substr(a0, b0 - a0));
+      }
+      std::sort(want_set.begin(), want_set.end());
+      std::sort(got.begin(), got.end());
       std::size_t li = std::find(r.labels.begin(), r.labels.end(), label) - r.labels.begin();
       if (li == r.labels.size()) li = r.labels.size() - 1;
       ++r.confusion[c][li];
       ++r.total[c];
-      if (label == want) ++r.correct[c];
+      if (got == want_set) ++r.correct[c];
       const bool named = !d.after.mechanisms.empty();
       const double ratio = d.after.rmse / d.before.rmse;
       if (named) {

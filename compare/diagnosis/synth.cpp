@@ -55,7 +55,6 @@ void sample_history(const std::vector<Waypoint>& path, double speed, double rate
 
 SynthSeries synthesize(const SynthOptions& o) {
   const bool null = o.mechanism == "null";
-  if (!null) make_mechanism(o.mechanism);  // validates the id
   Rng rng(o.seed);
   const double m = o.magnitude >= 0 ? std::min(1.0, o.magnitude) : rng.uniform(0, 1);
   const double eps_max = 0.015;
@@ -109,36 +108,46 @@ SynthSeries synthesize(const SynthOptions& o) {
   const Section median{4.34e-3, 4.34e-3, 0.42e-3};
   const double C30 = 0.03 * 0.03 * 0.03 / (48 * 2e9 * median.second_moment());
   nlohmann::json params = nlohmann::json::object();
-  std::vector<double> p;
-  if (o.mechanism == "shear_deformation") p = {3 + 9 * m};
-  if (o.mechanism == "load_train_compliance") p = {(0.03 + 0.07 * m) * C30};
-  if (o.mechanism == "local_indentation") {
-    const double F = 8.0, q = F / (2e9 * median.depth_m * median.depth_m);
-    p = {(0.03 + 0.07 * m) * C30 * F / (median.depth_m * std::cbrt(q * q))};
-  }
-  if (o.mechanism == "seating_toe") p = {(0.01 + 0.02 * m) * 1e-3};
-  if (o.mechanism == "support_friction") p = {0.05 + 0.2 * m};
-  if (o.mechanism == "viscoelasticity") p = {0.03 + 0.07 * m, rng.uniform(3, 20)};
-  if (o.mechanism == "large_deflection") p = {(rng.uniform(0, 1) < 0.5 ? -1 : 1) * (6 + 14 * m)};
-  if (o.mechanism == "damage") {
-    const double e0 = (0.4 + 0.3 * rng.uniform(0, 1)) * eps_max;
-    p = {e0, (3.0 - 1.5 * m) * eps_max};
-  }
-  // Scale the size of the effect (not its position in parameter space, e.g. tau).
-  if (!p.empty() && o.strength != 1) {
-    if (o.mechanism == "damage") p[1] /= std::sqrt(o.strength);  // loss ~ (1/eps_d)^2
-    else p[0] *= o.strength;
-  }
+  // "a+b" conceals several mechanisms at once (same magnitude position m for each).
   std::vector<std::string> ids;
-  if (!null) ids.push_back(o.mechanism);
+  if (!null)
+    for (std::size_t a = 0, b; a <= o.mechanism.size(); a = b + 1) {
+      b = o.mechanism.find('+', a);
+      if (b == std::string::npos) b = o.mechanism.size();
+      ids.push_back(o.mechanism.substr(a, b - a));
+    }
+  std::vector<std::vector<double>> pm;
+  for (const auto& id : ids) {
+    std::vector<double> p;
+    if (id == "shear_deformation") p = {3 + 9 * m};
+    if (id == "load_train_compliance") p = {(0.03 + 0.07 * m) * C30};
+    if (id == "local_indentation") {
+      const double F = 8.0, q = F / (2e9 * median.depth_m * median.depth_m);
+      p = {(0.03 + 0.07 * m) * C30 * F / (median.depth_m * std::cbrt(q * q))};
+    }
+    if (id == "seating_toe") p = {(0.01 + 0.02 * m) * 1e-3};
+    if (id == "support_friction") p = {0.05 + 0.2 * m};
+    if (id == "viscoelasticity") p = {0.03 + 0.07 * m, rng.uniform(3, 20)};
+    if (id == "large_deflection") p = {(rng.uniform(0, 1) < 0.5 ? -1 : 1) * (6 + 14 * m)};
+    if (id == "damage") {
+      const double e0 = (0.4 + 0.3 * rng.uniform(0, 1)) * eps_max;
+      p = {e0, (3.0 - 1.5 * m) * eps_max};
+    }
+    // Scale the size of the effect (not its position in parameter space, e.g. tau).
+    if (o.strength != 1) {
+      if (id == "damage") p[1] /= std::sqrt(o.strength);  // loss ~ (1/eps_d)^2
+      else p[0] *= o.strength;
+    }
+    pm.push_back(p);
+  }
   SeriesModel model(truth_series, std::make_shared<ClosedFormBeam>(), ids);
   std::vector<double> theta(model.size(), 0.0);
   for (int i = 0; i < o.specimens; ++i) theta[model.specimen_param(i)] = std::log(E_true[i] / 1e9);
-  if (!null) {
-    const auto specs = model.mechanism(0).parameters();
+  for (std::size_t q = 0; q < ids.size(); ++q) {
+    const auto specs = model.mechanism(q).parameters();
     for (std::size_t k = 0; k < specs.size(); ++k) {
-      theta[model.mechanism_offset(0) + k] = to_internal(specs[k], p[k]);
-      params[specs[k].name] = p[k] * specs[k].display_scale;
+      theta[model.mechanism_offset(q) + k] = to_internal(specs[k], pm[q][k]);
+      params[specs[k].name] = pm[q][k] * specs[k].display_scale;
     }
   }
 

@@ -20,7 +20,7 @@
 namespace straw::diagnosis {
 
 struct SynthOptions {
-  std::string mechanism = "null";  // "null" or a mechanism id
+  std::string mechanism = "null";  // "null", a mechanism id, or ids joined by +
   unsigned long seed = 1;
   int specimens = 4;
   double sample_rate_hz = 20;
