@@ -95,7 +95,9 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   ev->add_option("--classes", eo->classes, "classes to evaluate (default: null and all)")->delimiter(',');
   ev->add_option("--json", *eout, "write the result as JSON");
   ev->add_flag("--progress", eo->progress, "one line per series on stderr");
+  ev->add_flag("--exhaustive", eo->exhaustive, "diagnose with --exhaustive (no pruning of later steps)");
   ev->callback([eo, eout] {
+    eo->diagnose.prune_after_first_step = !eo->exhaustive;
     const auto r = evaluate(*eo);
     std::cout << r.table() << "total time " << r.seconds << " s\n";
     if (!eout->empty()) write_json(*eout, r.to_json());

@@ -20,6 +20,7 @@ struct EvaluationOptions {
   std::string work_dir;              // where the series are written (and read back)
   DiagnoseOptions diagnose;
   bool progress = false;
+  bool exhaustive = false;  // CLI: sets diagnose.prune_after_first_step = false
 };
 
 struct EvaluationResult {
