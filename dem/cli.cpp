@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 
@@ -14,13 +15,23 @@ namespace straw::dem {
 
 namespace {
 
-void run_case(const std::string& path, const std::string& out, bool rig_speed, bool quiet) {
+void run_case(const std::string& path, const std::string& out, bool rig_speed, double speed_scale, bool quiet) {
   DemBendingCase c = load_dem_bending_case(path);
-  if (rig_speed) {
-    auto s = std::make_shared<SolverSettings>(*c.solver);
-    s->loading_speed_m_per_s.reset();  // the laboratory's speed from [rig]
-    c.solver = s;
+  auto s = std::make_shared<SolverSettings>(*c.solver);
+  if (rig_speed) {  // the laboratory's speed from [rig]
+    s->loading_speed_m_per_s.reset();
+    s->loading_periods.reset();
   }
+  if (speed_scale != 1.0) {  // rate studies: the same case at a scaled speed
+    if (s->loading_periods) {
+      s->loading_periods = *s->loading_periods / speed_scale;
+    } else {
+      const double v = s->loading_speed_m_per_s ? *s->loading_speed_m_per_s : c.rig.speed_m_per_s;
+      s->loading_speed_m_per_s = v * speed_scale;
+    }
+    if (s->ramp_time_s) s->ramp_time_s = *s->ramp_time_s / speed_scale;
+  }
+  c.solver = s;
   RunOptions o;
   o.output_dir = out;
   o.progress = !quiet;
@@ -36,6 +47,13 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, b
               r.predicted_E_eq6_Pa * 1e-9, r.kinetic_energy_ratio, out.c_str());
 }
 
+/// CPU time of this thread: the machine is shared, wall time would measure the neighbours too.
+double thread_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 struct BenchLine {
   std::string label;
   long bonds;
@@ -47,15 +65,15 @@ BenchLine bench_steps(const DemBendingCase& c, const std::string& label, long st
   ThreePointBending rig(c);
   rig.start_loading();
   System& s = rig.system();
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_s();
   for (long i = 0; i < steps; ++i) s.step();
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double dt = thread_cpu_s() - t0;
   return {label, static_cast<long>(s.bonds.size()), steps, dt};
 }
 
 void bench(const std::string& path, long steps, bool full) {
   const DemBendingCase base = load_dem_bending_case(path);
-  std::printf("straw bench dem: case %s, %ld steps of loading per model, one thread\n", path.c_str(), steps);
+  std::printf("straw bench dem: case %s, %ld steps of loading per model, one thread, CPU time\n", path.c_str(), steps);
   std::printf("%-28s %8s %12s %14s %10s\n", "model", "bonds", "steps/s", "bond upd/s", "dt_s");
   for (Topology t : {Topology::axis, Topology::contact, Topology::fully_bonded}) {
     DemBendingCase c = base;
@@ -75,9 +93,11 @@ void bench(const std::string& path, long steps, bool full) {
     auto m = std::make_shared<StrawModel>(*base.model);
     m->topology = t;
     c.model = m;
+    const double t0 = thread_cpu_s();
     const DemBendingResult r = run_dem_bending_test(c);
-    std::printf("  %-8s %8ld steps  %.3f s  (%.4g steps/s, %.4g bond upd/s)  E_eq6 %.4g GPa  KE ratio %.2g\n",
-                to_string(t).c_str(), r.steps, r.wall_s, r.steps / r.wall_s, r.bonds_total * r.steps / r.wall_s,
+    const double cpu = thread_cpu_s() - t0;
+    std::printf("  %-8s %8ld steps  CPU %.3f s (wall %.3f s)  %.4g steps/s  %.4g bond upd/s  E_eq6 %.4g GPa  KE ratio %.2g\n",
+                to_string(t).c_str(), r.steps, cpu, r.wall_s, r.steps / cpu, r.bonds_total * r.steps / cpu,
                 r.E_eq6_Pa * 1e-9, r.kinetic_energy_ratio);
   }
 }
@@ -88,11 +108,13 @@ void register_commands(CLI::App& app, CLI::App& bench_app) {
   auto* cmd = app.add_subcommand("dem", "Run one DEM three-point bending test");
   static std::string case_path, out_dir = "out/dem";
   static bool rig_speed = false, quiet = false;
+  static double speed_scale = 1.0;
   cmd->add_option("case", case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/)");
   cmd->add_flag("--rig-speed", rig_speed, "load at the rig's speed ([rig] speed_mm_per_min), e.g. 10 mm/min");
+  cmd->add_option("--speed-scale", speed_scale, "multiply the loading speed (rate studies)")->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", quiet, "no progress line");
-  cmd->callback([] { run_case(case_path, out_dir, rig_speed, quiet); });
+  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet); });
 
   auto* b = bench_app.add_subcommand("dem", "DEM engine: steps/s and bond updates/s");
   static std::string bench_case = "cases/paper/bending.toml";

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sys/resource.h>
 
 #include "diagnose.h"
 #include "evaluate.h"
@@ -74,6 +75,7 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   sy->add_option("--specimens", so->specimens, "specimens (3 tests each)");
   sy->add_option("--rate", so->sample_rate_hz, "sampling rate (Hz)");
   sy->add_option("--magnitude", so->magnitude, "position in the mechanism's range [0, 1] (default: drawn)");
+  sy->add_option("--strength", so->strength, "scale of the effect (1: the generator's ranges)");
   sy->add_option("--format", so->format, "plain | bluehill | semicolon")
       ->check(CLI::IsMember({"plain", "bluehill", "semicolon"}));
   sy->add_option("--out", *sout, "output folder")->required();
@@ -89,10 +91,13 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   ev->add_option("--per-class", eo->per_class, "series per class (null and each mechanism)");
   ev->add_option("--seed", eo->seed0, "first seed");
   ev->add_option("--specimens", eo->specimens, "specimens per series");
+  ev->add_option("--strength", eo->strength, "scale of the concealed effects (1: the generator's ranges)");
   ev->add_option("--classes", eo->classes, "classes to evaluate (default: null and all)")->delimiter(',');
   ev->add_option("--json", *eout, "write the result as JSON");
   ev->add_flag("--progress", eo->progress, "one line per series on stderr");
+  ev->add_flag("--exhaustive", eo->exhaustive, "diagnose with --exhaustive (no pruning of later steps)");
   ev->callback([eo, eout] {
+    eo->diagnose.prune_after_first_step = !eo->exhaustive;
     const auto r = evaluate(*eo);
     std::cout << r.table() << "total time " << r.seconds << " s\n";
     if (!eout->empty()) write_json(*eout, r.to_json());
@@ -109,6 +114,9 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     o.specimens = std::max(1, *nrec / 3);
     const std::string dir = (fs::temp_directory_path() / "straw_bench_diagnose").string();
     write_series(synthesize(o), dir + "/series", "plain");
+    rusage u0{};
+    getrusage(RUSAGE_SELF, &u0);
+    const double cpu0 = u0.ru_utime.tv_sec + u0.ru_stime.tv_sec + 1e-6 * (u0.ru_utime.tv_usec + u0.ru_stime.tv_usec);
     const auto t0 = std::chrono::steady_clock::now();
     const Series s = read_series(dir + "/series");
     const Diagnosis d = diagnose(s);
@@ -116,8 +124,16 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     write_report(dir + "/out");
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     print_summary(d);
+    // CPU time of this process and of the gnuplot children: the wall time on a shared machine
+    // depends on its load, the CPU time does not.
+    auto cpu = [](int who) {
+      rusage u{};
+      getrusage(who, &u);
+      return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    };
     std::cout << "bench diagnose: " << s.tests.size() << " recordings, " << d.before.n_points
-              << " samples: " << sec << " s (read + diagnose + report)\n";
+              << " samples: wall " << sec << " s (read + diagnose + report), CPU "
+              << cpu(RUSAGE_SELF) - cpu0 + cpu(RUSAGE_CHILDREN) << " s, 2 threads\n";
   });
 }
 

@@ -1,6 +1,8 @@
 #include "diagnose.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -124,6 +126,7 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
     int best = -1;
     FitResult best_fit;
     std::unique_ptr<SeriesModel> best_model;
+    std::vector<std::string> trial;
     for (const auto& id : testable) {
       if (std::find(chosen.begin(), chosen.end(), id) != chosen.end()) continue;
       // After the first step only mechanisms that improved the baseline on their own are tried
@@ -132,10 +135,33 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
             return c.step == 1 && c.id == id && c.significant;
           }))
         continue;
+      trial.push_back(id);
+    }
+    // The fits of one step are independent: run them on `threads` workers, results by index so
+    // that the selection below is the same whatever the thread count.
+    std::vector<FitResult> fits(trial.size());
+    std::vector<std::unique_ptr<SeriesModel>> models(trial.size());
+    {
+      std::atomic<std::size_t> next{0};
+      auto work = [&] {
+        for (std::size_t k; (k = next++) < trial.size();) {
+          auto ids = chosen;
+          ids.push_back(trial[k]);
+          fits[k] = fit_with(s, ids, current.theta, *current_model, beam, o.fit, models[k]);
+        }
+      };
+      const unsigned nt = std::max(1u, std::min<unsigned>(o.threads, static_cast<unsigned>(trial.size())));
+      std::vector<std::thread> pool;
+      for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
+      work();
+      for (auto& t : pool) t.join();
+    }
+    for (std::size_t k = 0; k < trial.size(); ++k) {
+      const std::string& id = trial[k];
       auto ids = chosen;
       ids.push_back(id);
-      std::unique_ptr<SeriesModel> m;
-      FitResult r = fit_with(s, ids, current.theta, *current_model, beam, o.fit, m);
+      std::unique_ptr<SeriesModel> m = std::move(models[k]);
+      FitResult r = std::move(fits[k]);
       CandidateTest c;
       c.step = step;
       c.id = id;
@@ -185,6 +211,10 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
       }
     }
     if (best < 0) break;
+    for (const auto& c : d.candidates)
+      if (c.step == step && c.significant && c.id != d.candidates[best].id &&
+          c.delta_bic - d.candidates[best].delta_bic < 0.1 * std::abs(d.candidates[best].delta_bic))
+        d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr});
     chosen.push_back(d.candidates[best].id);
     current = std::move(best_fit);
     current_model = std::move(best_model);
@@ -327,6 +357,14 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
                     {"rmse_N", c.rmse_N}, {"extra_parameters", c.extra_parameters},
                     {"significant", c.significant}, {"note", c.note}});
   j["candidates"] = cand;
+  nlohmann::json comp = nlohmann::json::array();
+  for (const auto& c : d.competing)
+    comp.push_back({{"step", c.step}, {"chosen", c.chosen}, {"alternative", c.alternative},
+                    {"lr_chosen", c.lr_chosen}, {"lr_alternative", c.lr_alternative},
+                    {"statement", "the data do not separate " + c.chosen + " from " + c.alternative +
+                                      " (likelihood ratios " + std::to_string(c.lr_chosen) + " and " +
+                                      std::to_string(c.lr_alternative) + ")"}});
+  j["competing_explanations"] = comp;
   nlohmann::json idf = nlohmann::json::object();
   for (const auto& [id, st] : d.identifiability) idf[id] = st;
   j["identifiability"] = idf;

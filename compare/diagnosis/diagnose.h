@@ -32,6 +32,7 @@ struct DiagnoseOptions {
   // After the first step, try again only the mechanisms that were significant on their own
   // (keeps the search linear in the catalogue); false: every testable mechanism at every step.
   bool prune_after_first_step = true;
+  unsigned threads = 2;  // candidate fits of a step run in parallel (results do not depend on it)
   std::vector<std::string> candidates;  // default: the whole catalogue
   FitOptions fit;
 };
@@ -57,6 +58,10 @@ struct Diagnosis {
   FitResult before, after;
   std::vector<CandidateTest> candidates;
   std::vector<std::pair<std::string, std::string>> identifiability;  // id -> statement
+  // Significant alternatives that explain nearly as much as the one chosen at a step (their BIC
+  // gain within 10 % of the chosen one's): the data do not separate them.
+  struct Competitor { int step; std::string chosen, alternative; double lr_chosen, lr_alternative; };
+  std::vector<Competitor> competing;
   double structure_statistic = 0, structure_threshold = 0;
   int structure_bins = 0;
   bool unexplained = false;
