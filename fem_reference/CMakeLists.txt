@@ -11,6 +11,10 @@ if(STRAW_WITH_FEM)
   DEAL_II_SETUP_TARGET(straw_fem_dealii)
   target_link_libraries(straw_fem_dealii straw_case straw_beam)  # plain signature, as the macro
   set_target_properties(straw_fem_dealii PROPERTIES CXX_STANDARD 17 INTERFACE_COMPILE_OPTIONS "")
+  # deal.II's flags carry -g: without debug info the objects are ~10x smaller and link in seconds;
+  # gold (as deal.II itself uses) links the executables that pull in deal.II much faster than bfd.
+  target_compile_options(straw_fem_dealii PRIVATE -g0)
+  target_link_options(straw_fem_dealii INTERFACE -fuse-ld=gold)
 
   # Case reading, results, convergence studies and the CLI: plain C++20, no deal.II headers.
   add_library(straw_fem cli.cpp tube/tube_case.cpp convergence.cpp tube_convergence.cpp)

@@ -95,7 +95,8 @@ void run_fem(const std::string& case_path, const std::string& out, bool converge
 void run_beam(const std::string& case_path, const std::string& json_out) {
   const TubeCase c = load_tube_case(case_path);
   const beam::TubeSection s{c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
-  const beam::BeamMaterial m{c.material.E_L_Pa, c.material.G_LT_Pa, c.material.nu_LT};
+  const auto m = beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa,
+                                                            c.material.nu_LT);
   const double L = c.rig.span_m, a = (c.specimen.length_m - L) / 2.0;
   const double k = beam::cowper_shear_coefficient(s, m.poisson_ratio);
   const double c_eb = beam::euler_bernoulli_compliance(L, s, m);

@@ -27,6 +27,11 @@ BeamMaterial BeamMaterial::isotropic(double E, double nu) {
   return BeamMaterial{E, E / (2.0 * (1.0 + nu)), nu};
 }
 
+BeamMaterial BeamMaterial::transversely_isotropic(double E_L, double G_LT, double nu_LT) {
+  const double x = 2.0 * nu_LT * G_LT / E_L;
+  return BeamMaterial{E_L, G_LT, x / (1.0 - x)};
+}
+
 double bending_compliance(double L, double E, double I) { return L * L * L / (48.0 * E * I); }
 
 double shear_compliance(double L, double k, double G, double A) { return L / (4.0 * k * G * A); }

@@ -24,6 +24,10 @@ struct BeamMaterial {
   double shear_modulus_Pa;
   double poisson_ratio;  // enters Cowper's coefficient only
   static BeamMaterial isotropic(double E, double nu);
+  /// Transversely isotropic about the beam axis: Cowper's coefficient with the Poisson ratio nu*
+  /// that couples bending and shear in Saint-Venant flexure, nu* / (1 + nu*) = 2 nu_LT G_LT / E_L
+  /// (= nu for an isotropic solid).  Checked against the 3D FE tube in tests/fem.
+  static BeamMaterial transversely_isotropic(double E_L, double G_LT, double nu_LT);
 };
 
 /// Midspan deflection per unit central load (m/N) of a simply supported beam of span L.

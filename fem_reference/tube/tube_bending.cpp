@@ -12,6 +12,7 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
@@ -31,6 +32,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/vector_memory.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
@@ -43,6 +45,7 @@
 #include <Epetra_MultiVector.h>
 
 #include <array>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -66,18 +69,24 @@ constexpr double pi = 3.14159265358979323846;
 // MPI: initialised once per process on first use, finalised at exit.  The `straw` program does
 // not know about MPI; under `mpirun -np N straw fem ...` every rank runs the same command.
 
-Utilities::MPI::MPI_InitFinalize* mpi_session() {
-  static int argc = 1;
-  static char name[] = "straw";
-  static char* args[] = {name, nullptr};
-  static char** argv = args;
-  static std::unique_ptr<Utilities::MPI::MPI_InitFinalize> session;
-  if (!session) {
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) session = std::make_unique<Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
-  }
-  return session.get();
+void mpi_session() {
+  // Not an MPI_InitFinalize object: its destructor, run among the static destructors at exit,
+  // touches deal.II's vector pools after they are gone (segfault at exit in 9.4).  MPI is
+  // initialised here and finalised by an exit handler instead.
+  static bool done = false;
+  if (done) return;
+  done = true;
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (initialised) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
+  MultithreadInfo::set_thread_limit(1);
+  std::atexit([] {
+    int finalised = 0;
+    MPI_Finalized(&finalised);
+    if (!finalised) MPI_Finalize();
+  });
 }
 
 // Boundary ids, set on the coarse mesh from face centres (step-18).
@@ -177,11 +186,12 @@ void make_coarse_mesh(const TubeCase& c, const TubeGeometry& g, Triangulation<di
 
   const double hc = f.axial_cell_m, hf = hc / 4.0;
   const double lp = f.load_patch_length_m / 2.0, sp = f.support_patch_length_m / 2.0;
-  std::vector<std::array<double, 2>> segments = {
-      {0.0, lp}, {lp, g.support_z - sp}, {g.support_z - sp, g.support_z},
-      {g.support_z, g.support_z + sp}};
+  std::vector<std::array<double, 2>> segments = {{{0.0, lp}},
+                                                  {{lp, g.support_z - sp}},
+                                                  {{g.support_z - sp, g.support_z}},
+                                                  {{g.support_z, g.support_z + sp}}};
   if (g.support_z + sp < g.half_length - g.tolerance())
-    segments.push_back({g.support_z + sp, g.half_length});
+    segments.push_back({{g.support_z + sp, g.half_length}});
   std::vector<double> slices{0.0};
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const auto [a, b] = segments[s];
@@ -500,6 +510,8 @@ class TubeModel {
       }
       its = sc.last_step();
     }
+    // Free CG's pooled vectors now, while their Epetra maps live (not in ~MPI_InitFinalize).
+    GrowingVectorMemory<Vec>::release_unused_memory();
     constraints_.distribute(x);
     return its;
   }
@@ -662,7 +674,8 @@ TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
   r.cells = model.n_cells();
 
   const beam::TubeSection sec{c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
-  const beam::BeamMaterial bm{c.material.E_L_Pa, c.material.G_LT_Pa, c.material.nu_LT};
+  const auto bm = beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa,
+                                                             c.material.nu_LT);
   r.slope_timoshenko_N_per_m = 1.0 / beam::timoshenko_compliance(c.rig.span_m, sec, bm);
   r.slope_euler_bernoulli_N_per_m = 1.0 / beam::euler_bernoulli_compliance(c.rig.span_m, sec, bm);
 
