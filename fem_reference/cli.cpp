@@ -132,15 +132,21 @@ void run_beam(const std::string& case_path, const std::string& json_out) {
 }
 
 void run_bench(const std::string& case_path, const std::string& out, double max_dofs,
-               bool verbose) {
+               unsigned gci_cells_around, double gci_axial_mm, bool verbose) {
   const TubeCase c = load_tube_case(case_path);
   const bool root = mpi_rank() == 0;
   if (root && !out.empty()) make_directories(out);
   nlohmann::json report;
 
-  // 1. The paper tube converged: the case's h-sequence, timed as a whole.
+  // 1. The paper tube converged: an h-sequence (refinements 0, 1, 2) from a coarse base mesh
+  //    (8 cells around, 5 mm axial cells), CG + AMG, timed as a whole.
+  TubeCase coarse = c;
+  coarse.fem.cells_around = gci_cells_around;
+  coarse.fem.axial_cell_m = gci_axial_mm * 1e-3;
+  coarse.fem.solver = SolverKind::cg_amg;
+  coarse.fem.solver_tolerance = 1e-11;
   const auto t0 = std::chrono::steady_clock::now();
-  const TubeSequence h = run_h_sequence(c, c.fem.h_refinements, "", verbose);
+  const TubeSequence h = run_h_sequence(coarse, {0, 1, 2}, "", verbose);
   const double t_gci = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report["gci_study"] = h.to_json();
   report["gci_study"]["total_wall_s"] = t_gci;
@@ -246,7 +252,14 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     cmd->add_option("--max-dofs", *max_dofs, "stop the scaling series beyond this many unknowns")
         ->capture_default_str();
     cmd->add_flag("-v,--verbose", *verbose, "print each solve");
-    cmd->callback([=] { run_bench(*case_path, *out, *max_dofs, *verbose); });
+    auto gci_cells = std::make_shared<unsigned>(8);
+    auto gci_axial = std::make_shared<double>(5.0);
+    cmd->add_option("--gci-cells-around", *gci_cells, "base mesh of the GCI study")
+        ->capture_default_str();
+    cmd->add_option("--gci-axial-mm", *gci_axial, "base axial cell of the GCI study")
+        ->capture_default_str();
+    cmd->callback(
+        [=] { run_bench(*case_path, *out, *max_dofs, *gci_cells, *gci_axial, *verbose); });
   }
 }
 

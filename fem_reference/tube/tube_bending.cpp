@@ -43,6 +43,8 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <Epetra_MultiVector.h>
+#include <p4est_base.h>
+#include <sc.h>
 
 #include <array>
 #include <cstdlib>
@@ -82,6 +84,9 @@ void mpi_session() {
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
   MultithreadInfo::set_thread_limit(1);
+  // What MPI_InitFinalize would do for p4est: initialise it, silently.
+  sc_init(MPI_COMM_WORLD, 0, 0, nullptr, SC_LP_SILENT);
+  p4est_init(nullptr, SC_LP_SILENT);
   std::atexit([] {
     int finalised = 0;
     MPI_Finalized(&finalised);
