@@ -51,6 +51,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -349,8 +350,11 @@ class TubeModel {
   /// Stiffness a(u, v) = int eps(v) : C : eps(u) (step-8 with a general C).  The right-hand side
   /// is assembled separately (traction patches, end moments).
   void assemble_matrix(const std::function<void(Vector<double>&, const typename DoFHandler<dim>::
-                                                                    active_cell_iterator&)>& rhs) {
-    matrix_ = 0;
+                                                                    active_cell_iterator&)>& rhs,
+                       bool unconstrained = false) {
+    TrilinosWrappers::SparseMatrix& K = unconstrained ? matrix_full_ : matrix_;
+    const AffineConstraints<double>& cs = unconstrained ? no_constraints_ : constraints_;
+    K = 0;
     rhs_ = 0;
     const QGauss<dim> quad(fe_.degree + 1);
     FEValues<dim> fv(mapping_, fe_, quad, update_gradients | update_JxW_values);
@@ -378,10 +382,121 @@ class TubeModel {
       fe_rhs = 0;
       if (rhs) rhs(fe_rhs, cell);
       cell->get_dof_indices(idx);
-      constraints_.distribute_local_to_global(Ke, fe_rhs, idx, matrix_, rhs_);
+      cs.distribute_local_to_global(Ke, fe_rhs, idx, K, rhs_);
     }
-    matrix_.compress(VectorOperation::add);
+    K.compress(VectorOperation::add);
     rhs_.compress(VectorOperation::add);
+  }
+
+  // --- Frictionless contact with the rigid indenter (one MPI rank; step-41's active set) ---
+
+  /// Symmetry planes and the support held by its patch-weighted mean vertical displacement:
+  /// sum_i w_i u_i = 0 with w the load vector of the unit support patch, so that the support's
+  /// reaction is exactly the support patch traction, scaled by whatever force the indenter makes.
+  /// Entries (k0, i, -w_i / w_k0) are kept to rebuild the constraints at every active-set step.
+  void prepare_contact() {
+    if (Utilities::MPI::n_mpi_processes(comm_) != 1)
+      throw std::runtime_error("[fem] load = \"contact\" runs on one MPI rank only");
+    const types::global_dof_index n = dofs_.n_dofs();
+    std::vector<double> w(n, 0.0);
+    const QGauss<dim - 1> fq(fe_.degree + 3);
+    FEFaceValues<dim> ff(mapping_, fe_, fq,
+                         update_values | update_quadrature_points | update_JxW_values);
+    const FEValuesExtractors::Scalar uy(1);
+    std::vector<types::global_dof_index> idx(fe_.n_dofs_per_cell());
+    for (const auto& cell : dofs_.active_cell_iterators()) {
+      cell->get_dof_indices(idx);
+      for (unsigned f = 0; f < cell->n_faces(); ++f) {
+        if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != outer_surface)
+          continue;
+        ff.reinit(cell, f);
+        for (unsigned q = 0; q < fq.size(); ++q) {
+          const double t = support_patch_(ff.quadrature_point(q)) * ff.JxW(q);
+          if (t != 0.0)
+            for (unsigned i = 0; i < idx.size(); ++i) w[idx[i]] += ff[uy].value(i, q) * t;
+        }
+      }
+    }
+    support_dof_ = static_cast<types::global_dof_index>(
+        std::max_element(w.begin(), w.end()) - w.begin());
+    support_entries_.clear();
+    for (types::global_dof_index i = 0; i < n; ++i)
+      if (i != support_dof_ && w[i] != 0.0)
+        support_entries_.emplace_back(i, -w[i] / w[support_dof_]);
+    // Candidate contact dofs: u_y on the outer surface under the indenter.
+    const IndexSet outer =
+        DoFTools::extract_boundary_dofs(dofs_, fe_.component_mask(uy), {outer_surface});
+    std::map<types::global_dof_index, Point<dim>> points;
+    DoFTools::map_dofs_to_support_points(mapping_, dofs_, points);
+    const double R = case_.rig.indenter_diameter_m / 2.0;
+    candidates_.clear();
+    for (const auto i : outer)
+      if (points[i][1] > 0 && points[i][2] < 0.9 * R) candidates_.emplace_back(i, points[i]);
+    no_constraints_.clear();
+    no_constraints_.close();
+    DynamicSparsityPattern full(relevant_);
+    DoFTools::make_sparsity_pattern(dofs_, full);
+    matrix_full_.reinit(owned_, owned_, full, comm_);
+    make_contact_constraints({});
+    setup_matrix();  // the active-set lines add no couplings to this pattern
+  }
+
+  /// Symmetry + support average + u_y = g on the active set (inhomogeneous constraints).
+  void make_contact_constraints(const std::map<types::global_dof_index, double>& active) {
+    constraints_.clear();
+    constraints_.reinit(relevant_);
+    const FEValuesExtractors::Scalar ux(0), uz(2);
+    VectorTools::interpolate_boundary_values(mapping_, dofs_, symmetry_x,
+                                             Functions::ZeroFunction<dim>(dim), constraints_,
+                                             fe_.component_mask(ux));
+    VectorTools::interpolate_boundary_values(mapping_, dofs_, symmetry_z,
+                                             Functions::ZeroFunction<dim>(dim), constraints_,
+                                             fe_.component_mask(uz));
+    constraints_.add_line(support_dof_);
+    constraints_.add_entries(support_dof_, support_entries_);
+    for (const auto& [dof, g] : active) {
+      constraints_.add_line(dof);
+      constraints_.set_inhomogeneity(dof, g);
+    }
+    constraints_.close();
+  }
+
+  /// Active-set iteration for the indenter lowered by d (its cylinder axis along x, initially
+  /// touching the top generator).  Returns the total indenter force (N) of the full tube.
+  double solve_contact(double d, Vec& u, unsigned& iterations) {
+    const double R = case_.rig.indenter_diameter_m / 2.0;
+    const double y_axis = geo_.r_out + R - d;
+    std::vector<double> gap(candidates_.size());
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      const Point<dim>& x = candidates_[k].second;
+      gap[k] = (y_axis - std::sqrt(R * R - x[2] * x[2])) - x[1];  // u_y <= gap
+    }
+    assemble_matrix({}, true);
+    std::map<types::global_dof_index, double> active;
+    for (iterations = 1; iterations <= case_.fem.max_active_set_iterations; ++iterations) {
+      make_contact_constraints(active);
+      assemble_matrix({});
+      solve(u);
+      Vec r(owned_, comm_);
+      matrix_full_.vmult(r, u);  // K u = contact force (no other load): lambda = -r
+      std::map<types::global_dof_index, double> next;
+      double force = 0;
+      for (std::size_t k = 0; k < candidates_.size(); ++k) {
+        const auto i = candidates_[k].first;
+        const double lambda = -r(i);
+        if (lambda + matrix_full_.diag_element(i) * (u(i) - gap[k]) > 0) next[i] = gap[k];
+        if (active.count(i)) force += lambda;
+      }
+      if (next == active) {
+        if (active.empty())
+          throw std::runtime_error("contact: the indenter does not touch the tube");
+        return 4.0 * force;  // quarter model
+      }
+      active = std::move(next);
+    }
+    throw std::runtime_error("contact: the active set did not settle in " +
+                             std::to_string(case_.fem.max_active_set_iterations) +
+                             " iterations ([fem] max_active_set_iterations)");
   }
 
   /// int over the outer surface of `w` (MPI sum).
@@ -595,8 +710,12 @@ class TubeModel {
   Patch load_patch_, support_patch_;
   IndexSet owned_, relevant_;
   AffineConstraints<double> constraints_;
-  TrilinosWrappers::SparseMatrix matrix_;
+  TrilinosWrappers::SparseMatrix matrix_, matrix_full_;
   Vec rhs_;
+  AffineConstraints<double> no_constraints_;
+  types::global_dof_index support_dof_ = 0;
+  std::vector<std::pair<types::global_dof_index, double>> support_entries_;
+  std::vector<std::pair<types::global_dof_index, Point<dim>>> candidates_;
   std::vector<double> null_space_;
 };
 
@@ -658,19 +777,30 @@ TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
     t.restart();
     r.solver_iterations = model.solve(u);
     r.solve_s = t.wall_time();
-  } else {
-    throw std::runtime_error(c.source + ": [fem] load = \"contact\" is not implemented yet");
+  }
+  double F_contact = 0, d_contact = 0;
+  if (c.fem.load == LoadModel::contact) {
+    // Displacement control: the indenter lowered by the evaluation deflection (the response is
+    // nonlinear in d as the contact zone grows; the slopes are secants at that deflection).
+    model.prepare_contact();
+    d_contact = c.evaluation.deflection_m;
+    Timer t;
+    F_contact = model.solve_contact(d_contact, u, r.active_set_iterations);
+    r.solve_s = t.wall_time();
   }
 
   const Vec ug = model.ghosted(u);
-  const double d_load = model.patch_average(ug, model.support_patch()) -
-                        model.patch_average(ug, model.load_patch());
+  const bool contact = c.fem.load == LoadModel::contact;
+  const double F_total = contact ? F_contact : F;
+  const double d_load = contact ? d_contact
+                                : model.patch_average(ug, model.support_patch()) -
+                                      model.patch_average(ug, model.load_patch());
   const double d_beam = model.section_average(ug, model.geometry().support_z) -
                         model.section_average(ug, 0.0);
-  check_deflection(d_load, "load-point");
-  check_deflection(d_beam, "section-averaged");
-  r.slope_load_N_per_m = F / d_load;
-  r.slope_beam_N_per_m = F / d_beam;
+  check_deflection(d_load / F_total, "load-point");
+  check_deflection(d_beam / F_total, "section-averaged");
+  r.slope_load_N_per_m = F_total / d_load;
+  r.slope_beam_N_per_m = F_total / d_beam;
   const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
   r.E_eq6_load_Pa = modulus_eq6(r.slope_load_N_per_m, c.rig.span_m, I);
   r.E_eq6_beam_Pa = modulus_eq6(r.slope_beam_N_per_m, c.rig.span_m, I);

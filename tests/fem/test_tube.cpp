@@ -145,3 +145,19 @@ cells_around = 18
              "nu_LT = 0.9\nnu_TT = 0.4");
   EXPECT_THROW(read_tube_case(CaseFile::parse(ti, "ti.toml")->root()), InputError);
 }
+
+TEST(TubeBending, ContactWithTheIndenterKeepsTheBeamSlope) {
+  // The rigid 8 mm indenter (active set) instead of the traction patch: the section-averaged
+  // slope is a beam quantity and hardly changes; the load-line slope includes the contact zone.
+  const TubeCase c = load_tube_case(verification("fe_contact.toml"));
+  TubeCase t = c;
+  t.fem.load = LoadModel::traction;
+  const TubeResult rc = run_tube_bending(c), rt = run_tube_bending(t);
+  std::cout << "contact: " << rc.active_set_iterations << " active-set iterations, F "
+            << rc.force_at_evaluation_N << " N at 0.3 mm, slope_beam " << rc.slope_beam_N_per_m
+            << " (traction " << rt.slope_beam_N_per_m << "), slope_load " << rc.slope_load_N_per_m
+            << " (traction " << rt.slope_load_N_per_m << ") N/m\n";
+  EXPECT_GT(rc.active_set_iterations, 1u);
+  EXPECT_NEAR(rc.slope_beam_N_per_m / rt.slope_beam_N_per_m, 1.0, 0.01);
+  EXPECT_LT(rc.slope_load_N_per_m, rc.slope_beam_N_per_m);
+}
