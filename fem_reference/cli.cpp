@@ -139,11 +139,11 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   nlohmann::json report;
 
   // 1. The paper tube converged: an h-sequence (refinements 0, 1, 2) from a coarse base mesh
-  //    (8 cells around, 5 mm axial cells), CG + AMG, timed as a whole.
+  //    (8 cells around, 5 mm axial cells), solver "auto", timed as a whole.
   TubeCase coarse = c;
   coarse.fem.cells_around = gci_cells_around;
   coarse.fem.axial_cell_m = gci_axial_mm * 1e-3;
-  coarse.fem.solver = SolverKind::cg_amg;
+  coarse.fem.solver = SolverKind::automatic;
   coarse.fem.solver_tolerance = 1e-11;
   const auto t0 = std::chrono::steady_clock::now();
   const TubeSequence h = run_h_sequence(coarse, {0, 1, 2}, "", verbose);
@@ -191,8 +191,8 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
     for (std::size_t i = 0; i < t.columns.size(); ++i) r[t.columns[i]] = row[i];
     report["scaling"].push_back(r);
   }
-  if (root && !out.empty()) {
-    write_json(out + "/bench_fem.json", report);
+  if (root && !out.empty()) write_json(out + "/bench_fem.json", report);
+  if (root && !out.empty() && !t.rows.empty()) {  // --max-dofs 0: the GCI study only
     write_csv(out + "/bench_fem_scaling.csv", t);
     Plot p;
     p.title = "FE tube, CG + ML AMG: time and memory against unknowns";

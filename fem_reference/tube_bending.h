@@ -43,7 +43,8 @@ struct TubeMaterial {
 };
 
 enum class LoadModel { traction, contact };
-enum class SolverKind { direct, cg_amg };
+/// auto: direct below 60 000 unknowns (MUMPS is faster there), CG + AMG above (memory).
+enum class SolverKind { direct, cg_amg, automatic };
 
 /// Discretisation and solver ([fem] of a case file).
 struct FemSettings {
@@ -58,7 +59,7 @@ struct FemSettings {
   double load_patch_angle_rad = 1.0471975511965976;  // 60 degrees around the top
   double support_patch_length_m = 1e-3;  // axial extent of the support patch (centred on the edge)
   double support_patch_angle_rad = 1.0471975511965976;
-  SolverKind solver = SolverKind::direct;
+  SolverKind solver = SolverKind::automatic;
   double solver_tolerance = 1e-12;  // relative residual of CG
   unsigned max_iterations = 5000;
   unsigned max_active_set_iterations = 40;

@@ -596,7 +596,9 @@ class TubeModel {
     x.reinit(owned_, comm_);
     const FemSettings& f = case_.fem;
     unsigned its = 0;
-    if (f.solver == SolverKind::direct) {
+    const bool direct = f.solver == SolverKind::direct ||
+                        (f.solver == SolverKind::automatic && dofs_.n_dofs() < 60000);
+    if (direct) {
       SolverControl sc(1, 0);
       TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Mumps");
       TrilinosWrappers::SolverDirect solver(sc, data);

@@ -103,9 +103,10 @@ static FemSettings read_fem(const Table& root, const Specimen& sp, const Rig& ri
   f.support_patch_length_m = 1e-3 * t.number_or("support_patch_length_mm", 1.0, positive);
   f.support_patch_angle_rad =
       deg * t.number_or("support_patch_angle_deg", 60.0, Bounds{0.0, 180.0, true, false});
-  f.solver = t.choice_or("solver", {"direct", "cg_amg"}, "direct") == "cg_amg"
-                 ? SolverKind::cg_amg
-                 : SolverKind::direct;
+  const std::string solver = t.choice_or("solver", {"auto", "direct", "cg_amg"}, "auto");
+  f.solver = solver == "cg_amg"   ? SolverKind::cg_amg
+             : solver == "direct" ? SolverKind::direct
+                                  : SolverKind::automatic;
   f.solver_tolerance = t.number_or("solver_tolerance", 1e-12, Bounds{0.0, 1e-3, true, false});
   f.max_iterations = static_cast<unsigned>(t.integer_or("max_iterations", 5000, 1, 1000000));
   f.max_active_set_iterations =
