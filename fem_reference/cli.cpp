@@ -159,6 +159,22 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
               << fmt(100 * h.load.gci_fine, 3) << " %), " << fmt(t_gci, 3) << " s on "
               << mpi_size() << " rank(s)\n";
 
+  // 1b. The same base mesh, p-sequence Q2, Q3, Q4 (h from N^-1/3): the cheap way to the GCI.
+  const auto t1 = std::chrono::steady_clock::now();
+  const TubeSequence p = run_p_sequence(coarse, {2, 3, 4}, "", verbose);
+  const double t_p = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  report["gci_study_p"] = p.to_json();
+  report["gci_study_p"]["total_wall_s"] = t_p;
+  report["gci_study_p"]["mpi_ranks"] = mpi_size();
+  if (root)
+    std::cout << "bench fem: paper tube p-sequence Q2-Q4, " << p.runs.front().dofs << " .. "
+              << p.runs.back().dofs << " dofs: slope_beam " << fmt(p.runs.back().slope_beam_N_per_m * 1e-3)
+              << " N/mm (GCI " << fmt(100 * p.beam.gci_fine, 3) << " %"
+              << (p.beam.oscillatory ? ", oscillatory" : "") << "), slope_load "
+              << fmt(p.runs.back().slope_load_N_per_m * 1e-3) << " N/mm (GCI "
+              << fmt(100 * p.load.gci_fine, 3) << " %), " << fmt(t_p, 3) << " s on " << mpi_size()
+              << " rank(s)\n";
+
   // 2. Time and memory against unknowns, CG + ML AMG with the rigid-body modes.
   CsvTable t;
   t.columns = {"dofs", "cells", "wall_s", "assemble_s", "solve_s", "cg_iterations",
