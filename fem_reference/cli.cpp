@@ -95,7 +95,8 @@ void run_fem(const std::string& case_path, const std::string& out, bool converge
 void run_beam(const std::string& case_path, const std::string& json_out) {
   const TubeCase c = load_tube_case(case_path);
   const beam::TubeSection s{c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
-  const beam::BeamMaterial m{c.material.E_L_Pa, c.material.G_LT_Pa, c.material.nu_LT};
+  const auto m = beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa,
+                                                            c.material.nu_LT);
   const double L = c.rig.span_m, a = (c.specimen.length_m - L) / 2.0;
   const double k = beam::cowper_shear_coefficient(s, m.poisson_ratio);
   const double c_eb = beam::euler_bernoulli_compliance(L, s, m);
@@ -131,15 +132,21 @@ void run_beam(const std::string& case_path, const std::string& json_out) {
 }
 
 void run_bench(const std::string& case_path, const std::string& out, double max_dofs,
-               bool verbose) {
+               unsigned gci_cells_around, double gci_axial_mm, bool verbose) {
   const TubeCase c = load_tube_case(case_path);
   const bool root = mpi_rank() == 0;
   if (root && !out.empty()) make_directories(out);
   nlohmann::json report;
 
-  // 1. The paper tube converged: the case's h-sequence, timed as a whole.
+  // 1. The paper tube converged: an h-sequence (refinements 0, 1, 2) from a coarse base mesh
+  //    (8 cells around, 5 mm axial cells), solver "auto", timed as a whole.
+  TubeCase coarse = c;
+  coarse.fem.cells_around = gci_cells_around;
+  coarse.fem.axial_cell_m = gci_axial_mm * 1e-3;
+  coarse.fem.solver = SolverKind::automatic;
+  coarse.fem.solver_tolerance = 1e-11;
   const auto t0 = std::chrono::steady_clock::now();
-  const TubeSequence h = run_h_sequence(c, c.fem.h_refinements, "", verbose);
+  const TubeSequence h = run_h_sequence(coarse, {0, 1, 2}, "", verbose);
   const double t_gci = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report["gci_study"] = h.to_json();
   report["gci_study"]["total_wall_s"] = t_gci;
@@ -151,6 +158,22 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
               << fmt(h.runs.back().slope_load_N_per_m * 1e-3) << " N/mm (GCI "
               << fmt(100 * h.load.gci_fine, 3) << " %), " << fmt(t_gci, 3) << " s on "
               << mpi_size() << " rank(s)\n";
+
+  // 1b. The same base mesh, p-sequence Q2, Q3, Q4 (h from N^-1/3): the cheap way to the GCI.
+  const auto t1 = std::chrono::steady_clock::now();
+  const TubeSequence p = run_p_sequence(coarse, {2, 3, 4}, "", verbose);
+  const double t_p = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  report["gci_study_p"] = p.to_json();
+  report["gci_study_p"]["total_wall_s"] = t_p;
+  report["gci_study_p"]["mpi_ranks"] = mpi_size();
+  if (root)
+    std::cout << "bench fem: paper tube p-sequence Q2-Q4, " << p.runs.front().dofs << " .. "
+              << p.runs.back().dofs << " dofs: slope_beam " << fmt(p.runs.back().slope_beam_N_per_m * 1e-3)
+              << " N/mm (GCI " << fmt(100 * p.beam.gci_fine, 3) << " %"
+              << (p.beam.oscillatory ? ", oscillatory" : "") << "), slope_load "
+              << fmt(p.runs.back().slope_load_N_per_m * 1e-3) << " N/mm (GCI "
+              << fmt(100 * p.load.gci_fine, 3) << " %), " << fmt(t_p, 3) << " s on " << mpi_size()
+              << " rank(s)\n";
 
   // 2. Time and memory against unknowns, CG + ML AMG with the rigid-body modes.
   CsvTable t;
@@ -184,8 +207,8 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
     for (std::size_t i = 0; i < t.columns.size(); ++i) r[t.columns[i]] = row[i];
     report["scaling"].push_back(r);
   }
-  if (root && !out.empty()) {
-    write_json(out + "/bench_fem.json", report);
+  if (root && !out.empty()) write_json(out + "/bench_fem.json", report);
+  if (root && !out.empty() && !t.rows.empty()) {  // --max-dofs 0: the GCI study only
     write_csv(out + "/bench_fem_scaling.csv", t);
     Plot p;
     p.title = "FE tube, CG + ML AMG: time and memory against unknowns";
@@ -245,7 +268,14 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     cmd->add_option("--max-dofs", *max_dofs, "stop the scaling series beyond this many unknowns")
         ->capture_default_str();
     cmd->add_flag("-v,--verbose", *verbose, "print each solve");
-    cmd->callback([=] { run_bench(*case_path, *out, *max_dofs, *verbose); });
+    auto gci_cells = std::make_shared<unsigned>(8);
+    auto gci_axial = std::make_shared<double>(5.0);
+    cmd->add_option("--gci-cells-around", *gci_cells, "base mesh of the GCI study")
+        ->capture_default_str();
+    cmd->add_option("--gci-axial-mm", *gci_axial, "base axial cell of the GCI study")
+        ->capture_default_str();
+    cmd->callback(
+        [=] { run_bench(*case_path, *out, *max_dofs, *gci_cells, *gci_axial, *verbose); });
   }
 }
 
