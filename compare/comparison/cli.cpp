@@ -48,6 +48,7 @@ void check_command(const std::string& case_path) {
   if (root.has("dem")) dem::read_dem_bending_case(root);
 #ifdef STRAW_HAVE_FEM
   if (root.has("material") || root.has("fem")) fem::read_tube_case(root);
+  validate_compare_section(root);
 #endif
   if (!root.has("dem") && !root.has("material") && !root.has("fem")) {
     const Specimen s = read_specimen(root);

@@ -137,6 +137,8 @@ SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& 
 
 }  // namespace
 
+void validate_compare_section(const Table& root) { read_compare_settings(root); }
+
 ComparisonOutcome run_comparison(const std::string& case_path, const CompareOptions& opt) {
   auto file = CaseFile::load(case_path);
   file->check_top_level(known_case_sections());

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "agreement.h"
+#include "case_file.h"
 
 namespace straw::comparison {
 
@@ -15,6 +16,9 @@ struct CompareOptions {
   bool progress = false;
   bool studies = true;  // run the studies listed under [compare] (span, resolution, rate)
 };
+
+/// Check the [compare] section of a case file (errors: file, line, key) without running anything.
+void validate_compare_section(const Table& root);
 
 /// Run the case; returns the outcome (gates included).  Writes out_dir/{dem,fem}/..., beam.json,
 /// comparison.json, studies/*.json and report.html.
