@@ -151,11 +151,9 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   make_directories(opt.out_dir);
   const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress);
 
-  auto q = [&](std::string name, double dem, double fem, double beam, std::string why) {
-    Quantity x{std::move(name), dem, fem, beam, cs.gates.reference,
-               cs.gates.tolerance_for(name), std::move(why)};
-    x.tolerance = cs.gates.tolerance_for(x.name);
-    return x;
+  auto q = [&](const std::string& name, double dem, double fem, double beam, std::string why) {
+    return Quantity{name, dem, fem, beam, cs.gates.reference, cs.gates.tolerance_for(name),
+                    std::move(why)};
   };
   const double I = annulus_second_moment(tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m);
   const double L = tc.rig.span_m;
