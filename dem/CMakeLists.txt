@@ -9,7 +9,7 @@ add_library(straw_dem
   system.cpp
   solver/time_step.cpp
   straw/straw_builder.cpp
-  straw/network_stiffness.cpp
+  straw/bond_beam_mapping.cpp
   rig/three_point_bending.cpp
   io/case_reader.cpp
   io/vtk.cpp

@@ -82,7 +82,7 @@ struct DemBendingResult {
   long bonds_total = 0;
   std::string topology;
   std::string bond_pairing;
-  double predicted_EI_N_m2 = 0;       // bond network as a beam (straw/network_stiffness.h)
+  double predicted_EI_N_m2 = 0;       // bond network as a beam (straw/bond_beam_mapping.h)
   double predicted_slope_N_per_m = 0;
   double predicted_E_eq6_Pa = 0;
   double first_bending_period_s = 0;  // T1 = (2/pi) L^2 sqrt(rho A / EI) of the predicted beam
@@ -92,15 +92,25 @@ struct DemBendingResult {
 
 DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions& options = {});
 
-/// The bonds of the middle interface of the straw this case builds, for closed-form bond-to-beam
-/// mappings: section positions (y, z) of each bond's midpoint relative to the bonds' centroid
-/// (z vertical: the bending lever), the unit pitch and the bond pairing's name.
-struct InterfaceGeometry {
-  std::vector<std::pair<double, double>> positions_m;
-  double pitch_m = 0;
-  std::string pairing;
-  std::string topology;
+/// The bond network of a straw as a beam (closed form: dem/straw/bond_beam_mapping.h).
+struct BeamRigidities {
+  double EA_N = 0;
+  double GA_N = 0;     // the chain's own shear rigidity (no shear coefficient)
+  double EI_Nm2 = 0;
+  double GJ_Nm2 = 0;
+  int bonds_per_interface = 0;
+  double pitch_m = 0;  // unit height h
+  /// Midspan slope F / S of a simply supported beam of span L: 1 / (L^3/(48 EI) + L/(4 GA)).
+  double slope_N_per_m(double span_m) const;
 };
-InterfaceGeometry interface_geometry(const DemBendingCase& c);
+
+/// The rigidities of the straw this case builds, from its middle interface.  Throws
+/// std::invalid_argument for the fully bonded topology (no rigid-unit interfaces).
+BeamRigidities bond_network_beam(const DemBendingCase& c);
+
+/// The case's bond parameters with k_nb and k_tb chosen so that its bond network has bending
+/// rigidity EI and shear rigidity GA (the inverse mapping); throws std::invalid_argument when
+/// the topology and pairing cannot reproduce both.
+BondParameters bond_parameters_for_beam(const DemBendingCase& c, double EI_Nm2, double GA_N);
 
 }  // namespace straw::dem

@@ -1,5 +1,5 @@
 # DEM vs FE vs beam theory, bond-to-beam mapping, reports, CI gates.
-add_library(straw_comparison cli.cpp bond_beam_mapping.cpp agreement.cpp compliance_budget.cpp report.cpp)
+add_library(straw_comparison cli.cpp agreement.cpp compliance_budget.cpp report.cpp)
 target_link_libraries(straw_comparison PUBLIC straw_case straw_beam straw_dem CLI11::CLI11 Eigen3::Eigen)
 if(STRAW_WITH_FEM)
   # The side-by-side run needs the FE tube; builds without deal.II (sanitizers) keep the rest.

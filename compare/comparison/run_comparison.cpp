@@ -6,7 +6,6 @@
 
 #include "bending_test.h"
 #include "case_file.h"
-#include "compare/comparison/bond_beam_mapping.h"
 #include "compare/comparison/compliance_budget.h"
 #include "compare/comparison/report.h"
 #include "dem/dem_bending_test.h"
@@ -49,14 +48,7 @@ void map_bonds_from_material(dem::DemBendingCase& dc, const fem::TubeCase& tc) {
   const double EI = tc.material.E_L_Pa * section.second_moment();
   const double kappa = beam::cowper_shear_coefficient(section, tc.material.nu_LT);
   const double GA = kappa * tc.material.G_LT_Pa * section.area();
-  const dem::InterfaceGeometry g = dem::interface_geometry(dc);
-  InterfaceBonds bonds;
-  for (const auto& [y, z] : g.positions_m) bonds.positions_m.emplace_back(y, z);
-  bonds.disk_radius_m = dc.bond.disk_radius_m;
-  bonds.pitch_m = g.pitch_m;
-  const BondStiffness k = bond_stiffness_for(bonds, EI, GA, bond_pairing_from_name(g.pairing));
-  dc.bond.normal_stiffness_per_area_N_per_m3 = k.normal_per_area_N_per_m3;
-  dc.bond.shear_stiffness_per_area_N_per_m3 = k.shear_per_area_N_per_m3;
+  dc.bond = dem::bond_parameters_for_beam(dc, EI, GA);
 }
 
 struct BeamValues {

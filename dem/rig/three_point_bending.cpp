@@ -12,7 +12,6 @@
 
 #include "dem/io/vtk.h"
 #include "dem/solver/time_step.h"
-#include "dem/straw/network_stiffness.h"
 #include "results.h"
 
 namespace straw::dem {
@@ -74,9 +73,9 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
 
   // The bond network as a beam: the run's prediction and its first bending period T1.
   if (m.topology != Topology::fully_bonded) {
-    beam_ = network_beam(s, layout_, m.unit.height_m);
+    beam_ = beam_rigidities(middle_interface(s, layout_, m.unit.height_m), *s.bond_law);
     const double L = c.rig.span_m;
-    t1_ = 2.0 / std::numbers::pi * L * L * std::sqrt(c.specimen.mass_per_length_kg_per_m / beam_.EI_N_m2);
+    t1_ = 2.0 / std::numbers::pi * L * L * std::sqrt(c.specimen.mass_per_length_kg_per_m / beam_.EI_Nm2);
   }
   if (so.loading_speed_m_per_s) {
     speed_ = *so.loading_speed_m_per_s;
@@ -176,7 +175,7 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   r.loading_speed_m_per_s = speed_;
   const double I_eq7 = annulus_second_moment(case_.specimen.outer_diameter_m, case_.specimen.wall_thickness_m);
   if (t1_ > 0) {
-    r.predicted_EI_N_m2 = beam_.EI_N_m2;
+    r.predicted_EI_N_m2 = beam_.EI_Nm2;
     r.predicted_slope_N_per_m = beam_.slope_N_per_m(case_.rig.span_m);
     r.predicted_E_eq6_Pa = modulus_eq6(r.predicted_slope_N_per_m, case_.rig.span_m, I_eq7);
     r.first_bending_period_s = t1_;

@@ -9,7 +9,7 @@
 
 #include "dem/dem_bending_test.h"
 #include "dem/model.h"
-#include "dem/straw/network_stiffness.h"
+#include "dem/straw/bond_beam_mapping.h"
 #include "dem/straw/straw_builder.h"
 #include "dem/system.h"
 
@@ -40,7 +40,7 @@ class ThreePointBending {
   std::vector<int> mid_units_, support_units_;
   double speed_ = 0;
   double baseline_ = 0;
-  NetworkBeam beam_;
+  BeamRigidities beam_;
   double t1_ = 0;
   double dt_rayleigh_ = 0, dt_bond_ = 0, w_t_ = 0, w_r_ = 0, w_max_ = 0;
 };

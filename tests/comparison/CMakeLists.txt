@@ -1,4 +1,4 @@
-straw_add_test(test_comparison_layer SOURCES test_bond_beam_mapping.cpp test_agreement.cpp test_report.cpp
+straw_add_test(test_comparison_layer SOURCES test_agreement.cpp test_report.cpp
   LIBS straw_comparison straw_beam LABELS quick)
 
 # CI agreement gate: the DEM straw with bonds mapped from the tube's E and G against the FE tube and

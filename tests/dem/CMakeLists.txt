@@ -1,5 +1,5 @@
 straw_add_test(test_dem_physics
-  SOURCES test_contact.cpp test_bond.cpp test_chain.cpp test_bodies.cpp
+  SOURCES test_contact.cpp test_bond.cpp test_chain.cpp test_bodies.cpp test_bond_beam_mapping.cpp
   LIBS straw_dem LABELS quick)
 straw_add_test(test_dem_case
   SOURCES test_case.cpp

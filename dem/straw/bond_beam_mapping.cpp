@@ -1,0 +1,153 @@
+#include "bond_beam_mapping.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "dem/model.h"
+#include "dem/system.h"
+
+namespace straw::dem {
+
+double BeamRigidities::slope_N_per_m(double L) const {
+  double c = L * L * L / (48.0 * EI_Nm2);  // Euler-Bernoulli, central load
+  if (GA_N > 0) c += L / (4.0 * GA_N);     // Timoshenko shear term with the chain's own GA
+  return 1.0 / c;
+}
+
+InterfaceSprings interface_springs(const InterfaceBonds& f, const ParallelBondLaw& law) {
+  if (f.bonds.empty() || !(f.pitch_m > 0))
+    throw std::invalid_argument("bond-to-beam mapping needs at least one bond and a pitch > 0");
+  const double kn = law.axial_stiffness(), ks = law.shear_stiffness();
+  // Translational stiffness of a bond with axis n along a direction d: kn (n.d)^2 + ks (1 - (n.d)^2).
+  auto along = [&](const Vec3& n, const Vec3& d) {
+    const double c2 = n.dot(d) * n.dot(d);
+    return kn * c2 + ks * (1.0 - c2);
+  };
+  InterfaceSprings s;
+  for (const InterfaceBond& b : f.bonds) {
+    const double y = b.section_position_m.x(), z = b.section_position_m.y();
+    const double kx = along(b.axis, Vec3::UnitX());
+    s.axial_N_per_m += kx;
+    s.shear_N_per_m += along(b.axis, Vec3::UnitZ());
+    s.bending_Nm_per_rad += kx * z * z + law.bending_stiffness();  // parallel-axis term + own spring
+    const double r = std::hypot(y, z);
+    const double kt = r > 0 ? along(b.axis, Vec3(0.0, -z / r, y / r)) : 0.0;
+    s.twist_Nm_per_rad += kt * r * r + law.twist_stiffness();
+  }
+  return s;
+}
+
+BeamRigidities beam_rigidities(const InterfaceBonds& f, const ParallelBondLaw& law) {
+  const InterfaceSprings s = interface_springs(f, law);
+  const double h = f.pitch_m;
+  BeamRigidities r;
+  r.EA_N = h * s.axial_N_per_m;
+  r.GA_N = h * s.shear_N_per_m;
+  r.EI_Nm2 = h * s.bending_Nm_per_rad;
+  r.GJ_Nm2 = h * s.twist_Nm_per_rad;
+  r.bonds_per_interface = static_cast<int>(f.bonds.size());
+  r.pitch_m = h;
+  return r;
+}
+
+BondParameters bond_stiffness_for(const InterfaceBonds& f, const BondParameters& bond,
+                                  BondPairing pairing, double EI, double GA) {
+  if (!(EI > 0) || !(GA > 0)) throw std::invalid_argument("bond_stiffness_for: EI and GA must be > 0");
+  // Columns: the rigidities per unit k_nb and per unit k_tb.
+  Eigen::Matrix2d m;
+  for (int j = 0; j < 2; ++j) {
+    BondParameters unit = bond;
+    unit.normal_stiffness_per_area_N_per_m3 = j == 0 ? 1.0 : 0.0;
+    unit.shear_stiffness_per_area_N_per_m3 = j == 1 ? 1.0 : 0.0;
+    const BeamRigidities r = beam_rigidities(f, ParallelBondLaw(unit, pairing));
+    m(0, j) = r.EI_Nm2;
+    m(1, j) = r.GA_N;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix2d> lu(m);
+  if (lu.rank() < 2)
+    throw std::invalid_argument(
+        "bond-to-beam mapping: with this bond layout and the " + to_string(pairing) +
+        " pairing EI and GA do not depend on k_nb and k_tb independently (e.g. one axis bond under "
+        "paper_literal, where both scale with k_tb); no pair of stiffnesses reproduces both");
+  const Eigen::Vector2d k = lu.solve(Eigen::Vector2d(EI, GA));
+  if (!(k(0) > 0) || !(k(1) > 0))
+    throw std::invalid_argument("bond-to-beam mapping: the target EI = " + std::to_string(EI) +
+                                " N m^2 and GA = " + std::to_string(GA) +
+                                " N need k_nb = " + std::to_string(k(0)) + ", k_tb = " +
+                                std::to_string(k(1)) + " N/m^3; a stiffness must be > 0");
+  BondParameters out = bond;
+  out.normal_stiffness_per_area_N_per_m3 = k(0);
+  out.shear_stiffness_per_area_N_per_m3 = k(1);
+  return out;
+}
+
+double discrete_chain_compliance(const std::vector<double>& joints, double L, const InterfaceSprings& springs) {
+  double bending = 0, shear = 0;
+  for (double x : joints) {
+    const double a = 0.5 * L - std::abs(x);  // distance from the nearer support
+    if (a <= 0) continue;                    // overhang joints carry no moment
+    bending += 0.25 * a * a;                 // M(x_j) m(x_j) / F with m = a/2
+    shear += 0.25;                           // V v / F = (1/2)(1/2)
+  }
+  return bending / springs.bending_Nm_per_rad + shear / springs.shear_N_per_m;
+}
+
+std::vector<double> chain_joint_positions(int units, double h) {
+  std::vector<double> x;
+  for (int j = 1; j < units; ++j) x.push_back((j - 0.5 * units) * h);
+  return x;
+}
+
+InterfaceBonds middle_interface(const System& s, const StrawLayout& layout, double h) {
+  InterfaceBonds f;
+  f.pitch_m = h;
+  if (layout.unit_x.size() < 2) return f;
+  const int k = static_cast<int>(layout.unit_x.size()) / 2 - 1;
+  std::vector<Vec3> mid;
+  Vec3 centroid = Vec3::Zero();
+  for (std::size_t i = 0; i < s.bonds.size(); ++i) {
+    if (s.bonds.tag[i] != k) continue;
+    const auto& a = s.bodies[s.bonds.body_a[i]];
+    const auto& b = s.bodies[s.bonds.body_b[i]];
+    const Vec3 xa = a.x + a.rotation() * s.bonds.anchor_a[i];
+    const Vec3 xb = b.x + b.rotation() * s.bonds.anchor_b[i];
+    mid.push_back(0.5 * (xa + xb));
+    centroid += mid.back();
+    f.bonds.push_back({Eigen::Vector2d::Zero(), (xb - xa).normalized()});
+  }
+  if (f.bonds.empty()) return f;
+  centroid /= static_cast<double>(f.bonds.size());
+  for (std::size_t i = 0; i < f.bonds.size(); ++i) {
+    const Vec3 d = mid[i] - centroid;  // the neutral axis: the bonds' centroid
+    f.bonds[i].section_position_m = Eigen::Vector2d(d.y(), d.z());
+  }
+  return f;
+}
+
+namespace {
+struct BuiltStraw {
+  InterfaceBonds interface;
+  BondPairing pairing;
+};
+BuiltStraw build_middle_interface(const DemBendingCase& c) {
+  if (c.model->topology == Topology::fully_bonded)
+    throw std::invalid_argument("the fully bonded wall has no rigid-unit interfaces to map to a beam");
+  System s;
+  const StrawLayout layout = build_straw(*c.model, c.bond, c.specimen.mass_per_length_kg_per_m, s);
+  return {middle_interface(s, layout, c.model->unit.height_m), c.model->pairing};
+}
+}  // namespace
+
+BeamRigidities bond_network_beam(const DemBendingCase& c) {
+  const BuiltStraw b = build_middle_interface(c);
+  return beam_rigidities(b.interface, ParallelBondLaw(c.bond, b.pairing));
+}
+
+BondParameters bond_parameters_for_beam(const DemBendingCase& c, double EI, double GA) {
+  const BuiltStraw b = build_middle_interface(c);
+  return bond_stiffness_for(b.interface, c.bond, b.pairing, EI, GA);
+}
+
+}  // namespace straw::dem
