@@ -12,6 +12,7 @@ add_library(straw_dem
   straw/bond_beam_mapping.cpp
   rig/three_point_bending.cpp
   io/case_reader.cpp
+  io/case_variants.cpp
   io/vtk.cpp
   cli.cpp)
 target_link_libraries(straw_dem PUBLIC straw_case straw_beam Eigen3::Eigen CLI11::CLI11 Threads::Threads)

@@ -17,21 +17,8 @@ namespace {
 
 void run_case(const std::string& path, const std::string& out, bool rig_speed, double speed_scale, bool quiet) {
   DemBendingCase c = load_dem_bending_case(path);
-  auto s = std::make_shared<SolverSettings>(*c.solver);
-  if (rig_speed) {  // the laboratory's speed from [rig]
-    s->loading_speed_m_per_s.reset();
-    s->loading_periods.reset();
-  }
-  if (speed_scale != 1.0) {  // rate studies: the same case at a scaled speed
-    if (s->loading_periods) {
-      s->loading_periods = *s->loading_periods / speed_scale;
-    } else {
-      const double v = s->loading_speed_m_per_s ? *s->loading_speed_m_per_s : c.rig.speed_m_per_s;
-      s->loading_speed_m_per_s = v * speed_scale;
-    }
-    if (s->ramp_time_s) s->ramp_time_s = *s->ramp_time_s / speed_scale;
-  }
-  c.solver = s;
+  if (rig_speed) c = with_rig_speed(c);                         // the laboratory's speed from [rig]
+  if (speed_scale != 1.0) c = with_speed_scale(c, speed_scale);  // rate studies
   RunOptions o;
   o.output_dir = out;
   o.progress = !quiet;

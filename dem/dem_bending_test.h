@@ -92,6 +92,19 @@ struct DemBendingResult {
 
 DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions& options = {});
 
+/// Variants of a case for studies (dem/io/case_variants.cpp).  Each copies the engine settings.
+DemBendingCase with_speed_scale(const DemBendingCase& c, double scale);      // loading (and ramp) rate
+DemBendingCase with_rig_speed(const DemBendingCase& c);                      // [rig] speed_mm_per_min
+DemBendingCase with_time_step_scale(const DemBendingCase& c, double scale);  // dt_safety or fixed dt
+/// `units` units of the same height: length = units h, span = length - 2 x support contact length;
+/// a fixed loading speed is scaled by (L_old / L_new)^2, so the loading lasts as many first
+/// bending periods (equally quasi-static).
+DemBendingCase with_units(const DemBendingCase& c, int units);
+/// Same straw length cut into units of another height (throws unless it divides the length);
+/// the bonds are kept as they are: remap them (bond_parameters_for_beam) to keep the beam.
+DemBendingCase with_unit_height(const DemBendingCase& c, double height_m);
+DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres);
+
 /// The bond network of a straw as a beam (closed form: dem/straw/bond_beam_mapping.h).
 struct BeamRigidities {
   double EA_N = 0;
@@ -102,6 +115,9 @@ struct BeamRigidities {
   double pitch_m = 0;  // unit height h
   /// Midspan slope F / S of a simply supported beam of span L: 1 / (L^3/(48 EI) + L/(4 GA)).
   double slope_N_per_m(double span_m) const;
+  /// The same for a straw of `units` rigid units centred on midspan, joint by joint (the
+  /// discrete chain: what the continuum formula misses at few units per span).
+  double discrete_chain_slope_N_per_m(double span_m, int units) const;
 };
 
 /// The rigidities of the straw this case builds, from its middle interface.  Throws

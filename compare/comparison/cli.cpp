@@ -19,10 +19,11 @@ namespace straw::comparison {
 namespace {
 
 #ifdef STRAW_HAVE_FEM
-int compare_command(const std::string& case_path, const std::string& out, bool quiet) {
+int compare_command(const std::string& case_path, const std::string& out, bool quiet, bool studies) {
   CompareOptions o;
   o.out_dir = out;
   o.progress = !quiet;
+  o.studies = studies;
   const ComparisonOutcome r = run_comparison(case_path, o);
   for (const auto& q : r.quantities) {
     std::cout.precision(5);
@@ -69,9 +70,11 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     auto quiet = std::make_shared<bool>(false);
     c->add_option("case", *case_path, "case file (TOML)")->required();
     c->add_option("--out", *out, "output folder");
+    auto no_studies = std::make_shared<bool>(false);
     c->add_flag("--quiet", *quiet, "no progress line");
+    c->add_flag("--no-studies", *no_studies, "skip the studies listed under [compare] (span, convergence)");
     c->callback([=]() {
-      const int rc = compare_command(*case_path, *out, *quiet);
+      const int rc = compare_command(*case_path, *out, *quiet, !*no_studies);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });
   }

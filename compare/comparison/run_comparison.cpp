@@ -8,6 +8,7 @@
 #include "case_file.h"
 #include "compare/comparison/compliance_budget.h"
 #include "compare/comparison/report.h"
+#include "compare/comparison/span_study.h"
 #include "dem/dem_bending_test.h"
 #include "fem_reference/beam/beam_theory.h"
 #include "fem_reference/tube_bending.h"
@@ -20,7 +21,8 @@ namespace {
 // The quantities every comparison reports; tolerances for any of them come from [compare.tolerance].
 const std::vector<std::string> quantity_names = {
     "slope_centreline_N_per_mm", "slope_indenter_N_per_mm", "E_eq6_centreline_GPa",
-    "E_eq6_indenter_GPa",        "fem_vs_timoshenko_slope_N_per_mm"};
+    "E_eq6_indenter_GPa",        "fem_vs_timoshenko_slope_N_per_mm",
+    "span_E_eq6_centreline_GPa"};  // every span of the span study
 
 struct CompareSettings {
   Gates gates;
@@ -171,6 +173,15 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   fb.reference = "beam";
   out.quantities.push_back(fb);
 
+  std::string span_note;
+  if (opt.studies && !cs.span_ratios.empty()) {
+    SpanStudy span = run_span_study(dc, tc, cs.span_ratios, cs.study_fem,
+                                    cs.gates.tolerance_for("span_E_eq6_centreline_GPa"), opt.progress);
+    write_study(opt.out_dir, span.table);
+    for (auto& sq : span.quantities) out.quantities.push_back(std::move(sq));
+    span_note = span.note;
+  }
+
   nlohmann::json j = out.to_json();
   j["case"] = file->root().has("case") ? root.table("case").string_or("name", case_path) : case_path;
   j["case_file"] = case_path;
@@ -212,6 +223,7 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
                   percent(db.unexplained_m_per_N / db.centreline_m_per_N()) +
                   " of the centreline compliance) is discreteness of the rigid units, the support reaction "
                   "spreading beyond the inner edges on soft contacts, and friction.");
+  if (!span_note.empty()) notes.push_back(span_note);
   j["notes"] = notes;
   j["dem"] = r.dem.to_json();
   j["fem"] = r.fem.to_json();

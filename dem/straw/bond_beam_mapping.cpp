@@ -16,6 +16,11 @@ double BeamRigidities::slope_N_per_m(double L) const {
   return 1.0 / c;
 }
 
+double BeamRigidities::discrete_chain_slope_N_per_m(double L, int units) const {
+  const InterfaceSprings springs{EA_N / pitch_m, GA_N / pitch_m, EI_Nm2 / pitch_m, GJ_Nm2 / pitch_m};
+  return 1.0 / discrete_chain_compliance(chain_joint_positions(units, pitch_m), L, springs);
+}
+
 InterfaceSprings interface_springs(const InterfaceBonds& f, const ParallelBondLaw& law) {
   if (f.bonds.empty() || !(f.pitch_m > 0))
     throw std::invalid_argument("bond-to-beam mapping needs at least one bond and a pitch > 0");

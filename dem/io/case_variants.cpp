@@ -1,0 +1,91 @@
+// Variants of a case for studies (span, resolution, time step, loading rate): each returns a new
+// case that shares nothing mutable with the original.
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "dem/dem_bending_test.h"
+#include "dem/model.h"
+
+namespace straw::dem {
+
+namespace {
+DemBendingCase with_own_settings(const DemBendingCase& c) {
+  DemBendingCase v = c;
+  v.model = std::make_shared<StrawModel>(*c.model);
+  v.solver = std::make_shared<SolverSettings>(*c.solver);
+  return v;
+}
+}  // namespace
+
+DemBendingCase with_speed_scale(const DemBendingCase& c, double scale) {
+  if (!(scale > 0)) throw std::invalid_argument("speed scale must be > 0");
+  DemBendingCase v = with_own_settings(c);
+  SolverSettings& s = *v.solver;
+  if (s.loading_periods) {
+    s.loading_periods = *s.loading_periods / scale;
+  } else {
+    const double speed = s.loading_speed_m_per_s ? *s.loading_speed_m_per_s : c.rig.speed_m_per_s;
+    s.loading_speed_m_per_s = speed * scale;
+  }
+  if (s.ramp_time_s) s.ramp_time_s = *s.ramp_time_s / scale;
+  return v;
+}
+
+DemBendingCase with_rig_speed(const DemBendingCase& c) {
+  DemBendingCase v = with_own_settings(c);
+  v.solver->loading_speed_m_per_s.reset();
+  v.solver->loading_periods.reset();
+  return v;
+}
+
+DemBendingCase with_time_step_scale(const DemBendingCase& c, double scale) {
+  if (!(scale > 0)) throw std::invalid_argument("time-step scale must be > 0");
+  DemBendingCase v = with_own_settings(c);
+  if (v.solver->time_step_s)
+    v.solver->time_step_s = *v.solver->time_step_s * scale;
+  else
+    v.solver->dt_safety *= scale;
+  return v;
+}
+
+DemBendingCase with_units(const DemBendingCase& c, int units) {
+  if (units < 4) throw std::invalid_argument("a straw needs at least 4 units");
+  DemBendingCase v = with_own_settings(c);
+  v.model->unit.units = units;
+  v.specimen.length_m = units * c.model->unit.height_m;
+  v.rig.span_m = v.specimen.length_m - 2 * c.rig.support_contact_length_m;
+  if (!(v.rig.span_m > 0)) throw std::invalid_argument("the supports cover the whole straw");
+  // The first bending period grows as L^2: scale a fixed speed by (L_old / L_new)^2 so the loading
+  // lasts as many periods as in the original case (measured on the mapped axis straw at L/D = 30:
+  // at the unscaled 10 mm/s, ~4 T1, the slope is 2.7 % low from inertia).  Loading given in
+  // periods already scales.
+  if (!v.solver->loading_periods) {
+    const double r = c.rig.span_m / v.rig.span_m;
+    v = with_speed_scale(v, r * r);
+  }
+  return v;
+}
+
+DemBendingCase with_unit_height(const DemBendingCase& c, double height_m) {
+  const double n = c.specimen.length_m / height_m;
+  const long units = std::lround(n);
+  if (std::abs(n - static_cast<double>(units)) > 1e-9 * n)
+    throw std::invalid_argument("unit height " + std::to_string(1e3 * height_m) +
+                                " mm does not divide the straw length " +
+                                std::to_string(1e3 * c.specimen.length_m) + " mm");
+  DemBendingCase v = with_own_settings(c);
+  v.model->unit.height_m = height_m;
+  v.model->unit.units = static_cast<int>(units);
+  return v;
+}
+
+DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres) {
+  if (spheres < 3) throw std::invalid_argument("a ring needs at least 3 spheres");
+  DemBendingCase v = with_own_settings(c);
+  v.model->unit.spheres_per_ring = spheres;
+  return v;
+}
+
+}  // namespace straw::dem
