@@ -104,6 +104,8 @@ DemBendingCase with_units(const DemBendingCase& c, int units);
 /// the bonds are kept as they are: remap them (bond_parameters_for_beam) to keep the beam.
 DemBendingCase with_unit_height(const DemBendingCase& c, double height_m);
 DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres);
+double unit_height_m(const DemBendingCase& c);
+int spheres_per_ring(const DemBendingCase& c);
 
 /// The bond network of a straw as a beam (closed form: dem/straw/bond_beam_mapping.h).
 struct BeamRigidities {

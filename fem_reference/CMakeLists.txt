@@ -17,7 +17,7 @@ if(STRAW_WITH_FEM)
   target_link_options(straw_fem_dealii INTERFACE -fuse-ld=gold)
 
   # Case reading, results, convergence studies and the CLI: plain C++20, no deal.II headers.
-  add_library(straw_fem cli.cpp tube/tube_case.cpp convergence.cpp tube_convergence.cpp)
+  add_library(straw_fem cli.cpp tube/tube_case.cpp tube_convergence.cpp)
   target_link_libraries(straw_fem PUBLIC straw_case straw_beam straw_fem_dealii CLI11::CLI11
                         Eigen3::Eigen)
   target_compile_options(straw_fem PRIVATE ${STRAW_WARNINGS})

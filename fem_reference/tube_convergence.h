@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "fem_reference/convergence.h"
+#include "convergence.h"  // cases/src
 #include "fem_reference/tube_bending.h"
 #include "results.h"
 

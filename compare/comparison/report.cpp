@@ -18,7 +18,7 @@ nlohmann::json Study::to_json() const {
   return {{"name", name},       {"title", title},       {"description", description},
           {"columns", columns}, {"rows", rows},         {"x_column", x_column},
           {"y_columns", y_columns}, {"log_x", log_x},   {"log_y", log_y},
-          {"x_label", x_label}, {"y_label", y_label}};
+          {"x_label", x_label}, {"y_label", y_label},     {"summary", summary}};
 }
 
 Study Study::from_json(const nlohmann::json& j) {
@@ -38,6 +38,7 @@ Study Study::from_json(const nlohmann::json& j) {
   s.log_y = j.value("log_y", false);
   s.x_label = j.value("x_label", "");
   s.y_label = j.value("y_label", "");
+  s.summary = j.value("summary", nlohmann::json::object());
   return s;
 }
 
@@ -94,6 +95,20 @@ std::string study_html(const Study& st) {
     rows.push_back(cells);
   }
   s << table_html(st.columns, rows);
+  for (const auto& [key, value] : st.summary.items()) {
+    s << "<p><b>" << html_escape(key) << "</b>: ";
+    if (value.is_object()) {
+      bool first = true;
+      for (const auto& [k, v] : value.items()) {
+        s << (first ? "" : "; ") << html_escape(k) << " = "
+          << (v.is_string() ? html_escape(v.get<std::string>()) : v.is_number() ? fmt(v.get<double>(), 5) : html_escape(v.dump()));
+        first = false;
+      }
+    } else {
+      s << html_escape(value.is_string() ? value.get<std::string>() : value.dump());
+    }
+    s << "</p>\n";
+  }
   if (!st.y_columns.empty()) {
     Plot p;
     p.title = st.title;

@@ -21,6 +21,7 @@ struct Study {
   std::vector<int> y_columns;
   bool log_x = false, log_y = false;
   std::string x_label, y_label;
+  nlohmann::json summary = nlohmann::json::object();  // named results (keys carry units), shown under the table
   nlohmann::json to_json() const;
   static Study from_json(const nlohmann::json& j);
 };

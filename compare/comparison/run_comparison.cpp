@@ -8,6 +8,7 @@
 #include "case_file.h"
 #include "compare/comparison/compliance_budget.h"
 #include "compare/comparison/report.h"
+#include "compare/comparison/convergence_study.h"
 #include "compare/comparison/span_study.h"
 #include "dem/dem_bending_test.h"
 #include "fem_reference/beam/beam_theory.h"
@@ -22,13 +23,15 @@ namespace {
 const std::vector<std::string> quantity_names = {
     "slope_centreline_N_per_mm", "slope_indenter_N_per_mm", "E_eq6_centreline_GPa",
     "E_eq6_indenter_GPa",        "fem_vs_timoshenko_slope_N_per_mm",
-    "span_E_eq6_centreline_GPa"};  // every span of the span study
+    "span_E_eq6_centreline_GPa",   // every span of the span study
+    "converged_E_eq6_centreline_GPa", "dem_unit_height_observed_order"};  // [compare.convergence]
 
 struct CompareSettings {
   Gates gates;
   std::string bonds = "case";        // "case": the case's bonds; "mapped": from [material]
   std::vector<double> span_ratios;   // span / D of the agreement study (empty: none)
   bool study_fem = true;             // run the FE at each span of the study
+  ConvergenceChoice convergence;     // [compare.convergence]
 };
 
 CompareSettings read_compare_settings(const Table& root) {
@@ -38,6 +41,7 @@ CompareSettings read_compare_settings(const Table& root) {
     s.bonds = c->choice_or("bonds", {"case", "mapped"}, "case");
     if (c->has("span_ratios")) s.span_ratios = c->number_array("span_ratios", positive);
     s.study_fem = c->boolean_or("study_fem", true);
+    s.convergence = read_convergence_choice(*c);
     c->finish();
   }
   return s;
@@ -180,6 +184,15 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
     write_study(opt.out_dir, span.table);
     for (auto& sq : span.quantities) out.quantities.push_back(std::move(sq));
     span_note = span.note;
+  }
+  if (opt.studies && cs.convergence.any()) {
+    BondRemap remap;
+    if (cs.bonds == "mapped") remap = [&tc](dem::DemBendingCase& c) { map_bonds_from_material(c, tc); };
+    const std::vector<Study> studies =
+        run_convergence_studies(dc, tc, cs.convergence, remap, root.table("compare"), opt.progress);
+    for (const Study& st : studies) write_study(opt.out_dir, st);
+    for (Quantity& cq : convergence_quantities(studies, 1e-9 * r.fem.E_eq6_beam_Pa, cs.gates))
+      out.quantities.push_back(std::move(cq));
   }
 
   nlohmann::json j = out.to_json();

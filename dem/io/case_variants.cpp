@@ -88,4 +88,7 @@ DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres) {
   return v;
 }
 
+double unit_height_m(const DemBendingCase& c) { return c.model->unit.height_m; }
+int spheres_per_ring(const DemBendingCase& c) { return c.model->unit.spheres_per_ring; }
+
 }  // namespace straw::dem

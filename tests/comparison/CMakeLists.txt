@@ -10,3 +10,12 @@ add_test(NAME agreement_mapped_axis
           --out ${CMAKE_CURRENT_BINARY_DIR}/agreement_mapped_axis --quiet)
 set_tests_properties(agreement_mapped_axis PROPERTIES LABELS "agreement;slow" TIMEOUT 900)
 endif()
+
+# Convergence reports as gates: the mapped axis straw extrapolated over unit height must meet the
+# FE extrapolated over p, and converge at the discrete chain's second order.
+if(STRAW_WITH_FEM)
+add_test(NAME convergence_mapped_axis
+  COMMAND straw compare ${PROJECT_SOURCE_DIR}/cases/verification/compare_convergence_axis.toml
+          --out ${CMAKE_CURRENT_BINARY_DIR}/convergence_mapped_axis --quiet)
+set_tests_properties(convergence_mapped_axis PROPERTIES LABELS "agreement;slow" TIMEOUT 1200)
+endif()

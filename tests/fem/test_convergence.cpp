@@ -1,11 +1,11 @@
-// Richardson extrapolation and GCI (fem_reference/convergence.h) on sequences with a known limit.
+// Richardson extrapolation and GCI (cases/src/convergence.h) on sequences with a known limit.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "fem_reference/convergence.h"
+#include "convergence.h"  // cases/src
 
-using namespace straw::fem;
+using namespace straw;
 
 TEST(Convergence, RecoversOrderAndLimitOfAPowerLaw) {
   for (double p : {1.0, 2.0, 4.0})

@@ -6,7 +6,7 @@
 
 #include "case_file.h"
 #include "fem_reference/beam/beam_theory.h"
-#include "fem_reference/convergence.h"
+#include "convergence.h"  // cases/src
 #include "fem_reference/tube_bending.h"
 
 using namespace straw;

@@ -1,13 +1,13 @@
 // Discretisation error estimates from a sequence of solutions: observed order of convergence,
 // Richardson extrapolation and the grid convergence index (Roache 1994; the three-grid procedure
 // of Celik et al. 2008, J. Fluids Eng. 130:078001, which allows non-constant refinement ratios).
-// Plain C++ (no deal.II): used by `straw fem --convergence`, `straw bench fem` and the tests.
+// Plain C++ (no deal.II): the FE h/p sequences, the DEM resolution, time-step and rate studies.
 #pragma once
 
 #include <string>
 #include <vector>
 
-namespace straw::fem {
+namespace straw {
 
 /// One solution of a sequence: representative cell size h (any unit, only ratios matter), the
 /// value of the quantity, and bookkeeping.
@@ -42,4 +42,4 @@ std::vector<double> observed_orders(std::vector<ConvergencePoint> points_with_er
 /// (Celik et al.), the h to use for p-sequences and non-nested meshes.
 double h_from_dofs(unsigned long dofs);
 
-}  // namespace straw::fem
+}  // namespace straw

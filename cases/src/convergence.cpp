@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace straw::fem {
+namespace straw {
 
 double h_from_dofs(unsigned long dofs) {
   if (dofs == 0) throw std::invalid_argument("h_from_dofs: zero unknowns");
@@ -71,4 +71,4 @@ std::vector<double> observed_orders(std::vector<ConvergencePoint> p) {
   return out;
 }
 
-}  // namespace straw::fem
+}  // namespace straw

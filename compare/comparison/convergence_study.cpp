@@ -1,0 +1,215 @@
+#include "convergence_study.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "bending_test.h"
+#include "convergence.h"  // cases/src
+#include "fem_reference/tube_convergence.h"
+
+namespace straw::comparison {
+
+ConvergenceChoice read_convergence_choice(const Table& compare) {
+  ConvergenceChoice c;
+  if (auto t = compare.optional_table("convergence")) {
+    c.dem_unit_height = t->boolean_or("dem_unit_height", false);
+    c.dem_spheres_per_ring = t->boolean_or("dem_spheres_per_ring", false);
+    c.dem_time_step = t->boolean_or("dem_time_step", false);
+    c.dem_loading_rate = t->boolean_or("dem_loading_rate", false);
+    c.fem_h = t->boolean_or("fem_h", false);
+    c.fem_p = t->boolean_or("fem_p", false);
+    t->finish();
+  }
+  return c;
+}
+
+namespace {
+
+/// One member of a sequence: its parameter, the size Richardson sees, and the two moduli.
+struct Member {
+  double parameter;
+  double h;
+  double E_centreline_Pa, E_indenter_Pa;
+  double cost;  // DEM steps or FE unknowns
+  double wall_s;
+};
+
+/// Table, plot and Richardson summary of a sequence; `case_index` is the case's own setting.
+Study sequence_study(std::string name, std::string title, std::string description,
+                     std::string parameter_column, std::string cost_column, bool log_x,
+                     const std::vector<Member>& m, std::size_t case_index, const std::string& value_label) {
+  Study s;
+  s.name = std::move(name);
+  s.title = std::move(title);
+  s.description = std::move(description);
+  s.columns = {parameter_column, "h_rel", "E_eq6_" + value_label + "_GPa", "E_eq6_indenter_GPa",
+               cost_column, "wall_s"};
+  for (const Member& x : m)
+    s.rows.push_back({x.parameter, x.h / m.front().h, 1e-9 * x.E_centreline_Pa, 1e-9 * x.E_indenter_Pa,
+                      x.cost, x.wall_s});
+  s.x_column = 0;
+  s.y_columns = {2, 3};
+  s.log_x = log_x;
+  s.x_label = parameter_column;
+  s.y_label = "Eq. 6 modulus (GPa)";
+  for (const auto& [label, pick] :
+       std::vector<std::pair<std::string, double Member::*>>{{value_label, &Member::E_centreline_Pa},
+                                                           {"indenter", &Member::E_indenter_Pa}}) {
+    std::vector<ConvergencePoint> pts;
+    for (const Member& x : m) pts.push_back({x.h, x.*pick, 0, x.wall_s});
+    const RichardsonEstimate e = richardson_three_grids(pts);
+    nlohmann::json j = {{"observed_order", e.observed_order},
+                        {"extrapolated_GPa", 1e-9 * e.extrapolated},
+                        {"gci_fine", e.gci_fine},
+                        {"oscillatory", e.oscillatory},
+                        {"case_error_rel", m[case_index].*pick / e.extrapolated - 1},
+                        {"note", e.note}};
+    s.summary[label] = j;
+  }
+  return s;
+}
+
+dem::DemBendingResult run_dem(const dem::DemBendingCase& c, const char* what, double parameter, bool progress) {
+  if (progress) std::fprintf(stderr, "convergence: %s %.4g\n", what, parameter);
+  return dem::run_dem_bending_test(c);
+}
+
+Member dem_member(double parameter, double h, const dem::DemBendingResult& r) {
+  return {parameter, h, r.E_eq6_Pa, r.E_eq6_indenter_Pa, static_cast<double>(r.steps), r.wall_s};
+}
+
+Member fem_member(double parameter, double h, const fem::TubeResult& r) {
+  return {parameter, h, r.E_eq6_beam_Pa, r.E_eq6_load_Pa, static_cast<double>(r.dofs), r.wall_s};
+}
+
+}  // namespace
+
+std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
+                                           const ConvergenceChoice& choice, const BondRemap& remap,
+                                           const Table& compare, bool progress) {
+  std::vector<Study> out;
+  const std::string dem_what = "DEM Eq. 6 modulus on the centreline and on the indenter. ";
+  if (choice.dem_unit_height) {
+    if (!remap)
+      compare.fail("convergence",
+                   "dem_unit_height needs bonds = \"mapped\": with the case's bond stiffness per area fixed, "
+                   "a finer unit height is a stiffer straw, not a finer one");
+    const double h0 = dem::unit_height_m(dc);
+    std::vector<Member> m;
+    for (double f : {2.0, 1.0, 0.5}) {
+      dem::DemBendingCase c;
+      try {
+        c = dem::with_unit_height(dc, f * h0);
+      } catch (const std::invalid_argument& e) {
+        compare.fail("convergence", std::string("dem_unit_height: ") + e.what());
+      }
+      remap(c);
+      m.push_back(dem_member(1e3 * f * h0, f * h0, run_dem(c, "unit height (mm)", 1e3 * f * h0, progress)));
+    }
+    out.push_back(sequence_study(
+        "convergence_dem_unit_height", "DEM resolution: unit height",
+        dem_what + "The straw is cut into units of 2h, h and h/2 with bonds remapped to the same beam; "
+                   "the rigid-unit chain converges to the beam at second order (discrete chain).",
+        "unit_height_mm", "steps", false, m, 1, "centreline"));
+  }
+  if (choice.dem_spheres_per_ring) {
+    const int n0 = dem::spheres_per_ring(dc);
+    std::vector<Member> m;
+    for (int n : {n0 / 2, n0, 2 * n0}) {
+      dem::DemBendingCase c = dem::with_spheres_per_ring(dc, n);
+      if (remap) remap(c);
+      m.push_back(dem_member(n, 1.0 / n, run_dem(c, "spheres per ring", n, progress)));
+    }
+    out.push_back(sequence_study("convergence_dem_spheres_per_ring", "DEM resolution: spheres per ring",
+                                 dem_what + "h = 1 / spheres per ring.", "spheres_per_ring", "steps",
+                                 false, m, 1, "centreline"));
+  }
+  if (choice.dem_time_step) {
+    std::vector<Member> m;
+    for (double f : {1.0, 0.5, 0.25}) {
+      const auto r = run_dem(dem::with_time_step_scale(dc, f), "time step x", f, progress);
+      m.push_back(dem_member(1e9 * r.dt_s, r.dt_s, r));
+    }
+    out.push_back(sequence_study("convergence_dem_time_step", "DEM time step",
+                                 dem_what + "The case's time step, a half and a quarter of it.",
+                                 "dt_ns", "steps", true, m, 0, "centreline"));
+  }
+  if (choice.dem_loading_rate) {
+    std::vector<Member> m;
+    for (double f : {1.0, 0.5, 0.25}) {
+      const auto r = run_dem(dem::with_speed_scale(dc, f), "loading speed x", f, progress);
+      m.push_back(dem_member(1e3 * r.loading_speed_m_per_s, r.loading_speed_m_per_s, r));
+    }
+    out.push_back(sequence_study("convergence_dem_loading_rate", "DEM loading rate",
+                                 dem_what + "The case's loading speed, a half and a quarter of it: "
+                                            "the quasi-static limit is the extrapolated value.",
+                                 "speed_mm_per_s", "steps", true, m, 0, "centreline"));
+  }
+  const std::string fem_what = "FE Eq. 6 modulus on the section-averaged midspan deflection and on the load patch. ";
+  if (choice.fem_h) {
+    if (progress) std::fprintf(stderr, "convergence: FE h-sequence\n");
+    const fem::TubeSequence seq = fem::run_h_sequence(tc, tc.fem.h_refinements);
+    std::vector<Member> m;
+    for (std::size_t i = 0; i < seq.runs.size(); ++i)
+      m.push_back(fem_member(seq.runs[i].refinement, seq.h[i], seq.runs[i]));
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < m.size(); ++i)
+      if (seq.runs[i].refinement == tc.fem.refinement) at = i;
+    out.push_back(sequence_study("convergence_fem_h", "FE h-refinement",
+                                 fem_what + "Global refinements of the case's mesh ([fem.convergence] h_refinements).",
+                                 "refinement", "dofs", false, m, at, "section"));
+  }
+  if (choice.fem_p) {
+    if (progress) std::fprintf(stderr, "convergence: FE p-sequence\n");
+    const fem::TubeSequence seq = fem::run_p_sequence(tc, tc.fem.p_degrees);
+    std::vector<Member> m;
+    for (std::size_t i = 0; i < seq.runs.size(); ++i)
+      m.push_back(fem_member(seq.runs[i].degree, seq.h[i], seq.runs[i]));
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < m.size(); ++i)
+      if (seq.runs[i].degree == tc.fem.degree) at = i;
+    out.push_back(sequence_study("convergence_fem_p", "FE p-refinement",
+                                 fem_what + "Element degrees ([fem.convergence] p_degrees); h = unknowns^(-1/3).",
+                                 "degree", "dofs", false, m, at, "section"));
+  }
+  return out;
+}
+
+std::vector<Quantity> convergence_quantities(const std::vector<Study>& studies, double fem_E_GPa,
+                                             const Gates& gates) {
+  auto find = [&](const std::string& name) -> const Study* {
+    for (const Study& s : studies)
+      if (s.name == name) return &s;
+    return nullptr;
+  };
+  std::vector<Quantity> out;
+  const Study* h = find("convergence_dem_unit_height");
+  if (!h) return out;
+  std::string fem_source = "the case's FE mesh";
+  for (const auto& [study, over] : {std::pair{"convergence_fem_h", "h"}, std::pair{"convergence_fem_p", "p"}})
+    if (const Study* s = find(study)) {
+      fem_E_GPa = s->summary.at("section").at("extrapolated_GPa").get<double>();
+      fem_source = std::string("extrapolated over ") + over;
+    }
+  const nlohmann::json& c = h->summary.at("centreline");
+  Quantity e;
+  e.name = "converged_E_eq6_centreline_GPa";
+  e.dem = c.at("extrapolated_GPa").get<double>();
+  e.fem = fem_E_GPa;
+  e.tolerance = gates.tolerance_for(e.name);
+  e.explanation = "DEM extrapolated over unit height (Richardson, order " +
+                  std::to_string(c.at("observed_order").get<double>()).substr(0, 4) + "); FE " + fem_source;
+  out.push_back(e);
+  Quantity p;
+  p.name = "dem_unit_height_observed_order";
+  p.dem = c.at("observed_order").get<double>();
+  p.beam = 2.0;
+  p.reference = "beam";
+  p.tolerance = gates.tolerance_for(p.name);
+  p.explanation = "the discrete chain of rigid units converges to the beam at second order in h";
+  out.push_back(p);
+  return out;
+}
+
+}  // namespace straw::comparison
