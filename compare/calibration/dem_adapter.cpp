@@ -7,19 +7,26 @@
 
 #include "model.h"
 
+#include "bending_test.h"
 #include "dem/dem_bending_test.h"
 
 namespace straw::calibration {
+
+namespace {
+void set_bond_parameters(dem::DemBendingCase& c, const nlohmann::json& p) {
+  if (p.contains("disk_radius_m")) c.bond.disk_radius_m = p["disk_radius_m"].get<double>();
+  if (p.contains("normal_stiffness_per_area_N_per_m3"))
+    c.bond.normal_stiffness_per_area_N_per_m3 = p["normal_stiffness_per_area_N_per_m3"].get<double>();
+  if (p.contains("shear_stiffness_per_area_N_per_m3"))
+    c.bond.shear_stiffness_per_area_N_per_m3 = p["shear_stiffness_per_area_N_per_m3"].get<double>();
+}
+}  // namespace
 
 RunModel make_dem_model(const std::string& case_path) {
   auto base = std::make_shared<const dem::DemBendingCase>(dem::load_dem_bending_case(case_path));
   return [base](const nlohmann::json& p) {
     dem::DemBendingCase c = *base;  // the engine-defined parts are shared read-only
-    if (p.contains("disk_radius_m")) c.bond.disk_radius_m = p["disk_radius_m"].get<double>();
-    if (p.contains("normal_stiffness_per_area_N_per_m3"))
-      c.bond.normal_stiffness_per_area_N_per_m3 = p["normal_stiffness_per_area_N_per_m3"].get<double>();
-    if (p.contains("shear_stiffness_per_area_N_per_m3"))
-      c.bond.shear_stiffness_per_area_N_per_m3 = p["shear_stiffness_per_area_N_per_m3"].get<double>();
+    set_bond_parameters(c, p);
     const dem::DemBendingResult r = dem::run_dem_bending_test(c, dem::RunOptions{});
     if (!std::isfinite(r.E_eq6_Pa) || r.E_eq6_Pa <= 0)
       throw std::runtime_error("the DEM run gave a non-physical modulus E_eq6 = " + std::to_string(r.E_eq6_Pa) + " Pa");
@@ -28,6 +35,31 @@ RunModel make_dem_model(const std::string& case_path) {
     for (const char* k : {"wall_s", "wall_time_s"}) summary.erase(k);
     return nlohmann::json{{"E_GPa", r.E_eq6_Pa * 1e-9}, {"model", "dem"}, {"dem", summary}};
   };
+}
+
+ClosedFormRoute dem_closed_form_route(const std::string& case_path) {
+  auto base = std::make_shared<const dem::DemBendingCase>(dem::load_dem_bending_case(case_path));
+  ClosedFormRoute r;
+  r.description =
+      "bond network as a beam (dem/straw/bond_beam_mapping.h): the discrete-chain centreline slope of the "
+      "case's straw is linear in (k_nb, k_tb), so both stiffnesses of the regression's pick are scaled by "
+      "E_target / E_eq6(predicted); R_b and k_tb / k_nb are kept. Costs one straw build, no DEM run.";
+  r.solve = [base](double target_Pa, const nlohmann::json& start) {
+    dem::DemBendingCase c = *base;
+    set_bond_parameters(c, start);
+    const dem::BeamRigidities beam = dem::bond_network_beam(c);
+    const int units = static_cast<int>(std::lround(c.specimen.length_m / beam.pitch_m));
+    const double L = c.rig.span_m;
+    const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
+    const double predicted = modulus_eq6(beam.discrete_chain_slope_N_per_m(L, units), L, I);
+    const double scale = target_Pa / predicted;
+    nlohmann::json p = start;
+    p["normal_stiffness_per_area_N_per_m3"] = scale * c.bond.normal_stiffness_per_area_N_per_m3;
+    p["shear_stiffness_per_area_N_per_m3"] = scale * c.bond.shear_stiffness_per_area_N_per_m3;
+    p["disk_radius_m"] = c.bond.disk_radius_m;
+    return p;
+  };
+  return r;
 }
 
 }  // namespace straw::calibration

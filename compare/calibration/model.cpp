@@ -29,4 +29,9 @@ RunModel make_model(const std::string& name, const std::string& case_path) {
   throw std::invalid_argument("unknown model '" + name + "' (choose dem or synthetic)");
 }
 
+std::optional<ClosedFormRoute> closed_form_route(const std::string& model, const std::string& case_path) {
+  if (model == "dem") return dem_closed_form_route(case_path);
+  return std::nullopt;
+}
+
 }  // namespace straw::calibration

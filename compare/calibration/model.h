@@ -6,6 +6,9 @@
 // Result: at least E_GPa (the Eq. 6 modulus); the DEM adds its summary under "dem".
 #pragma once
 
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "sweep.h"
@@ -21,5 +24,16 @@ double synthetic_modulus_GPa(double disk_radius_m, double k_nb, double k_tb);
 
 /// The DEM adapter (dem_adapter.cpp): the only place that calls the DEM engine.
 RunModel make_dem_model(const std::string& case_path);
+
+/// A model's closed-form calibration route: bond parameters (SI keys as a run's parameters) that
+/// should give the Eq. 6 modulus `target_Pa`, with the factors it does not solve for taken from
+/// `start` (SI).  calibrate validates them with a model run next to the regression's pick.
+struct ClosedFormRoute {
+  std::function<nlohmann::json(double target_Pa, const nlohmann::json& start)> solve;
+  std::string description;
+};
+/// The route of a model, if it has one (the DEM: its bond network as a beam); none for synthetic.
+std::optional<ClosedFormRoute> closed_form_route(const std::string& model, const std::string& case_path);
+ClosedFormRoute dem_closed_form_route(const std::string& case_path);
 
 }  // namespace straw::calibration

@@ -29,14 +29,6 @@ namespace straw::calibration {
 
 namespace {
 
-ClosedFormRoute& closed_form_route() {
-  static ClosedFormRoute r;
-  return r;
-}
-std::string& closed_form_description() {
-  static std::string d;
-  return d;
-}
 
 CalibrationSettings load_settings(const std::string& case_path) {
   auto file = CaseFile::load(case_path);
@@ -226,10 +218,6 @@ nlohmann::json refine_with_model(const PipelineOptions& o, const CalibrationSett
 
 }  // namespace
 
-void set_closed_form_route(ClosedFormRoute route, std::string description) {
-  closed_form_route() = std::move(route);
-  closed_form_description() = std::move(description);
-}
 
 nlohmann::json run_sensitivity(const PipelineOptions& o) {
   const CalibrationSettings s = load_settings(o.case_path);
@@ -492,14 +480,15 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
     result["uncertainty"] = u;
   }
 
-  // Validation: model runs at the picked point and at the paper's point.
+  // Validation: model runs at the picked point, at the paper's point and at the closed-form route's.
+  const std::optional<ClosedFormRoute> route = closed_form_route(o.model, o.case_path);
   if (c.validate) {
     const RunModel model = make_model(o.model, o.case_path);
     std::vector<SweepRun> runs = {{"picked", run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k))},
                                   {"paper", run_parameters(s.factors, std::vector<double>(paper.data(), paper.data() + k))}};
-    if (closed_form_route()) {
-      nlohmann::json fixed = run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k));
-      runs.push_back({"closed-form", closed_form_route()(o.case_path, target * 1e9, fixed)});
+    if (route) {
+      const nlohmann::json start = run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k));
+      runs.push_back({"closed-form", route->solve(target * 1e9, start)});
     }
     PipelineOptions vo = o;
     vo.distribution = Distribution{};  // two runs: this rank does them
@@ -519,11 +508,10 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
     if (s.refine_max_runs > 0)
       result["refined"] = refine_with_model(o, s, fit, picked, v["picked"]["E_GPa"].get<double>(), target, model);
   }
-  result["closed_form_route"] = closed_form_route()
-                                    ? nlohmann::json{{"status", "validated above as run 'closed-form'"},
-                                                     {"description", closed_form_description()}}
-                                    : nlohmann::json{{"status", "not provided (hook: set_closed_form_route in "
-                                                                "compare/calibration/pipeline.h)"}};
+  result["closed_form_route"] =
+      route ? nlohmann::json{{"status", c.validate ? "validated above as run 'closed-form'" : "not validated (--no-validate)"},
+                             {"description", route->description}}
+            : nlohmann::json{{"status", "the " + o.model + " model has no closed-form route"}};
   result["model"] = o.model;
   result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_json(o.out_dir + "/calibration.json", result);

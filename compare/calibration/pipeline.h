@@ -34,16 +34,10 @@ struct CalibrateOptions {
   std::string bbd_dir;                              // default: OUT/bbd
   bool validate = true;
 };
-/// BBD (reused if stored), fit, solution surface (CSV + SVG), picked point, validation runs,
-/// uncertainty; writes calibration.json and calibration.txt.
+/// BBD (reused if stored), fit, solution surface (CSV + SVG), picked point, validation runs (the
+/// pick, the paper's point and the model's closed-form route if it has one: model.h), uncertainty;
+/// writes calibration.json and calibration.txt.
 nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c);
 
-/// Hook for the comparison layer's closed-form bond-to-beam route (issue 5, item 5): when set, it
-/// returns bond parameters (SI keys as in a run's parameters) that should give `target_Pa`, with
-/// the factors not solved for taken from `fixed` (SI).  calibrate then validates them with a model
-/// run and reports both routes.  Not set by this layer.
-using ClosedFormRoute =
-    std::function<nlohmann::json(const std::string& case_path, double target_Pa, const nlohmann::json& fixed)>;
-void set_closed_form_route(ClosedFormRoute route, std::string description);
 
 }  // namespace straw::calibration

@@ -30,16 +30,21 @@ InterfaceSprings interface_springs(const InterfaceBonds& f, const ParallelBondLa
     const double c2 = n.dot(d) * n.dot(d);
     return kn * c2 + ks * (1.0 - c2);
   };
+  // Its own rotational spring about a direction d: twist about n, bending about the rest.
+  auto about = [&](const Vec3& n, const Vec3& d) {
+    const double c2 = n.dot(d) * n.dot(d);
+    return law.twist_stiffness() * c2 + law.bending_stiffness() * (1.0 - c2);
+  };
   InterfaceSprings s;
   for (const InterfaceBond& b : f.bonds) {
     const double y = b.section_position_m.x(), z = b.section_position_m.y();
     const double kx = along(b.axis, Vec3::UnitX());
     s.axial_N_per_m += kx;
     s.shear_N_per_m += along(b.axis, Vec3::UnitZ());
-    s.bending_Nm_per_rad += kx * z * z + law.bending_stiffness();  // parallel-axis term + own spring
+    s.bending_Nm_per_rad += kx * z * z + about(b.axis, Vec3::UnitY());  // parallel-axis term + own spring
     const double r = std::hypot(y, z);
     const double kt = r > 0 ? along(b.axis, Vec3(0.0, -z / r, y / r)) : 0.0;
-    s.twist_Nm_per_rad += kt * r * r + law.twist_stiffness();
+    s.twist_Nm_per_rad += kt * r * r + about(b.axis, Vec3::UnitX());
   }
   return s;
 }

@@ -19,3 +19,11 @@ add_test(NAME convergence_mapped_axis
           --out ${CMAKE_CURRENT_BINARY_DIR}/convergence_mapped_axis --quiet)
 set_tests_properties(convergence_mapped_axis PROPERTIES LABELS "agreement;slow" TIMEOUT 1200)
 endif()
+
+# The mapping on the paper's own bond topology: 240 inclined sphere-sphere bonds per interface.
+if(STRAW_WITH_FEM)
+add_test(NAME agreement_mapped_contact
+  COMMAND straw compare ${PROJECT_SOURCE_DIR}/cases/verification/compare_mapped_contact.toml
+          --out ${CMAKE_CURRENT_BINARY_DIR}/agreement_mapped_contact --quiet)
+set_tests_properties(agreement_mapped_contact PROPERTIES LABELS "agreement;slow" TIMEOUT 1200)
+endif()

@@ -72,6 +72,15 @@ TEST(BondBeamMapping, InclinedBondProjectsItsStiffnesses) {
   EXPECT_NEAR(s.axial_N_per_m / (law.axial_stiffness() * c2 + law.shear_stiffness() * s2), 1.0, 1e-12);
   EXPECT_NEAR(s.shear_N_per_m / (law.axial_stiffness() * s2 + law.shear_stiffness() * c2), 1.0, 1e-12);
   EXPECT_NEAR(s.bending_Nm_per_rad / (s.axial_N_per_m * z * z + law.bending_stiffness()), 1.0, 1e-12);
+
+  // Tilted towards y instead: rotation about y is partly twist of the bond.
+  InterfaceBonds g;
+  g.pitch_m = 1e-3;
+  g.bonds.push_back({Eigen::Vector2d(0, z), Vec3(std::cos(theta), std::sin(theta), 0)});
+  const InterfaceSprings t = interface_springs(g, law);
+  const double kx = law.axial_stiffness() * c2 + law.shear_stiffness() * s2;
+  EXPECT_NEAR(t.bending_Nm_per_rad / (kx * z * z + law.bending_stiffness() * c2 + law.twist_stiffness() * s2), 1.0, 1e-12);
+  EXPECT_NEAR(t.shear_N_per_m / law.shear_stiffness(), 1.0, 1e-12);
 }
 
 TEST(BondBeamMapping, InverseRoundTripsBothPairings) {
