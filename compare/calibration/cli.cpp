@@ -196,6 +196,8 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     cmd->add_option("--sd-GPa", c->target_sd_GPa, "its standard deviation over the stems (default: target_sd_GPa)");
     cmd->add_option("--bbd", c->bbd_dir, "folder of the BBD sweep (default: OUT/bbd; stored runs are reused)");
     cmd->add_flag("!--no-validate", c->validate, "skip the validation runs");
+    cmd->add_option("--route", c->route, "regression (BBD, the paper's) | closed-form (the model's bond network as a beam, no sweep)")
+        ->check(CLI::IsMember({"regression", "closed-form"}));
     cmd->callback([o, c] {
       o->distribution = distribution();
       const auto r = run_calibrate(*o, *c);

@@ -333,7 +333,41 @@ nlohmann::json run_bbd(const PipelineOptions& o) {
   return summary;
 }
 
+nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const CalibrateOptions& c) {
+  const CalibrationSettings s = load_settings(o.case_path);
+  const double target = c.target_GPa.value_or(s.target_GPa);
+  if (!(target > 0)) throw InputError("command line", 0, "--target-GPa", "must be positive");
+  const std::optional<ClosedFormRoute> route = closed_form_route(o.model, o.case_path);
+  if (!route) throw std::runtime_error("the " + o.model + " model has no closed-form route");
+  const auto t0 = std::chrono::steady_clock::now();
+  const nlohmann::json start = nlohmann::json::object();  // the case's own [dem.bond]
+  const nlohmann::json p = route->solve(target * 1e9, start);
+  const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json result = {{"route", "closed-form"}, {"description", route->description},
+                           {"target_GPa", target}, {"parameters", p}, {"solve_s", solve_s}, {"model", o.model}};
+  std::ostringstream txt;
+  txt << "Closed-form calibration to E = " << fmt(target) << " GPa, model " << o.model << ": disk radius "
+      << sci(p.value("disk_radius_m", 0.0), 4) << " m, k_nb " << sci(p.value("normal_stiffness_per_area_N_per_m3", 0.0), 4)
+      << ", k_tb " << sci(p.value("shear_stiffness_per_area_N_per_m3", 0.0), 4) << " N/m^3 (solved in " << fmt(solve_s)
+      << " s)\n";
+  if (c.validate) {
+    PipelineOptions vo = o;
+    vo.distribution = Distribution{};
+    const RunModel model = make_model(o.model, o.case_path);
+    const auto out = run_sweep({{"closed-form", p}}, model, sweep_options(vo, o.out_dir + "/validation", "validation"));
+    const double E = modulus_of(out.results[0], "validation run closed-form");
+    result["validation"] = {{"E_GPa", E}, {"relative_error_to_target", (E - target) / target}};
+    txt << "validation run: E = " << fmt(E) << " GPa (" << fmt(100 * (E - target) / target) << " % to the target)\n";
+  }
+  result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result["text"] = txt.str();
+  make_directories(o.out_dir);
+  write_json(o.out_dir + "/calibration_closed_form.json", result);
+  return result;
+}
+
 nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c) {
+  if (c.route == "closed-form") return run_calibrate_closed_form(o, c);
   const CalibrationSettings s = load_settings(o.case_path);
   const double target = c.target_GPa.value_or(s.target_GPa);
   const double sd = c.target_sd_GPa.value_or(s.target_sd_GPa);

@@ -33,11 +33,17 @@ struct CalibrateOptions {
   std::optional<double> target_GPa, target_sd_GPa;  // default: the case file's
   std::string bbd_dir;                              // default: OUT/bbd
   bool validate = true;
+  std::string route = "regression";  // regression (the paper's) | closed-form (the model's own, model.h)
 };
 /// BBD (reused if stored), fit, solution surface (CSV + SVG), picked point, validation runs (the
 /// pick, the paper's point and the model's closed-form route if it has one: model.h), uncertainty;
 /// writes calibration.json and calibration.txt.
 nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c);
+
+/// The closed-form route alone (c.route == "closed-form"): no BBD; the model's route solves for the
+/// target from the case's own bond parameters, one model run validates it.  Writes
+/// calibration_closed_form.json; throws when the model has no route.
+nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const CalibrateOptions& c);
 
 
 }  // namespace straw::calibration
