@@ -147,32 +147,28 @@ std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const 
                                  "speed_mm_per_s", "steps", true, m, 0, "centreline"));
   }
   const std::string fem_what = "FE Eq. 6 modulus on the section-averaged midspan deflection and on the load patch. ";
-  if (choice.fem_h) {
-    if (progress) std::fprintf(stderr, "convergence: FE h-sequence\n");
-    const fem::TubeSequence seq = fem::run_h_sequence(tc, tc.fem.h_refinements);
+  // The FE sequences: the case's own setting is the member whose refinement (h) or degree (p) it has.
+  auto fem_study = [&](bool h_kind) {
+    if (progress) std::fprintf(stderr, "convergence: FE %s-sequence\n", h_kind ? "h" : "p");
+    const fem::TubeSequence seq = h_kind ? fem::run_h_sequence(tc, tc.fem.h_refinements)
+                                         : fem::run_p_sequence(tc, tc.fem.p_degrees);
     std::vector<Member> m;
-    for (std::size_t i = 0; i < seq.runs.size(); ++i)
-      m.push_back(fem_member(seq.runs[i].refinement, seq.h[i], seq.runs[i]));
     std::size_t at = 0;
-    for (std::size_t i = 0; i < m.size(); ++i)
-      if (seq.runs[i].refinement == tc.fem.refinement) at = i;
-    out.push_back(sequence_study("convergence_fem_h", "FE h-refinement",
-                                 fem_what + "Global refinements of the case's mesh ([fem.convergence] h_refinements).",
-                                 "refinement", "dofs", false, m, at, "section"));
-  }
-  if (choice.fem_p) {
-    if (progress) std::fprintf(stderr, "convergence: FE p-sequence\n");
-    const fem::TubeSequence seq = fem::run_p_sequence(tc, tc.fem.p_degrees);
-    std::vector<Member> m;
-    for (std::size_t i = 0; i < seq.runs.size(); ++i)
-      m.push_back(fem_member(seq.runs[i].degree, seq.h[i], seq.runs[i]));
-    std::size_t at = 0;
-    for (std::size_t i = 0; i < m.size(); ++i)
-      if (seq.runs[i].degree == tc.fem.degree) at = i;
-    out.push_back(sequence_study("convergence_fem_p", "FE p-refinement",
-                                 fem_what + "Element degrees ([fem.convergence] p_degrees); h = unknowns^(-1/3).",
-                                 "degree", "dofs", false, m, at, "section"));
-  }
+    for (std::size_t i = 0; i < seq.runs.size(); ++i) {
+      const fem::TubeResult& r = seq.runs[i];
+      const unsigned level = h_kind ? r.refinement : r.degree;
+      m.push_back(fem_member(level, seq.h[i], r));
+      if (level == (h_kind ? tc.fem.refinement : tc.fem.degree)) at = i;
+    }
+    out.push_back(h_kind ? sequence_study("convergence_fem_h", "FE h-refinement",
+                                          fem_what + "Global refinements of the case's mesh ([fem.convergence] h_refinements).",
+                                          "refinement", "dofs", false, m, at, "section")
+                         : sequence_study("convergence_fem_p", "FE p-refinement",
+                                          fem_what + "Element degrees ([fem.convergence] p_degrees); h = unknowns^(-1/3).",
+                                          "degree", "dofs", false, m, at, "section"));
+  };
+  if (choice.fem_h) fem_study(true);
+  if (choice.fem_p) fem_study(false);
   return out;
 }
 
