@@ -91,10 +91,7 @@ std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const 
   std::vector<Study> out;
   const std::string dem_what = "DEM Eq. 6 modulus on the centreline and on the indenter. ";
   if (choice.dem_unit_height) {
-    if (!remap)
-      compare.fail("convergence",
-                   "dem_unit_height needs bonds = \"mapped\": with the case's bond stiffness per area fixed, "
-                   "a finer unit height is a stiffer straw, not a finer one");
+    if (!remap) throw std::logic_error("dem_unit_height without a bond remap (checked when [compare] is read)");
     const double h0 = dem::unit_height_m(dc);
     std::vector<Member> m;
     for (double f : {2.0, 1.0, 0.5}) {

@@ -42,6 +42,10 @@ CompareSettings read_compare_settings(const Table& root) {
     if (c->has("span_ratios")) s.span_ratios = c->number_array("span_ratios", positive);
     s.study_fem = c->boolean_or("study_fem", true);
     s.convergence = read_convergence_choice(*c);
+    if (s.convergence.dem_unit_height && s.bonds != "mapped")
+      c->table("convergence").fail("dem_unit_height",
+                                   "needs [compare] bonds = \"mapped\": with the case's bond stiffness per area "
+                                   "fixed, a finer unit height is a stiffer straw, not a finer one");
     c->finish();
   }
   return s;
