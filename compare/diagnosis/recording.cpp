@@ -248,8 +248,10 @@ void read_rows(const std::string& file, const std::vector<Line>& lines, const La
       if (!parse_number(cells[c.index], lay.decimal_comma, v[k])) {
         fail(c.name, "not a finite number: '" + cells[c.index] + "'");
         ok = false;
+      } else if (!std::isfinite(v[k] *= c.scale)) {  // e.g. 1e307 kN
+        fail(c.name, "out of range after conversion to SI: '" + cells[c.index] + "'");
+        ok = false;
       }
-      v[k] *= c.scale;
     }
     if (!ok) continue;
     if (!r.time_s.empty() && !(v[0] > r.time_s.back())) {

@@ -202,12 +202,17 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     ti.recording = read_recording(ti.file, ro);
     const auto& r = ti.recording;
     ti.analysed = r.size();
+    // Bending loads are positive; with no positive force no sample reaches `fraction` of the
+    // maximum below (the search read past the end).
+    const double fmax = *std::max_element(r.force_N.begin(), r.force_N.end());
+    if (!(fmax > 0))
+      t.fail("file", "the force is never positive in " + ti.file + " (maximum " +
+                         std::to_string(fmax) + " N): is the load recorded as negative?");
     if (after_peak) {
       const bool monotone = std::is_sorted(r.displacement_m.begin(), r.displacement_m.end());
-      const double fmax = *std::max_element(r.force_N.begin(), r.force_N.end());
       // The first sample reaching `fraction` of the maximum (the maximum itself by default).
       std::size_t peak = 0;
-      while (r.force_N[peak] < fraction * fmax) ++peak;
+      while (peak + 1 < r.size() && r.force_N[peak] < fraction * fmax) ++peak;
       if (monotone && peak + 1 < r.size()) {
         ti.analysed = peak + 1;
         char buf[240];
