@@ -202,10 +202,11 @@ Layout make_layout(const std::string& file, const Line& names_line, const Line* 
     slot = Column{q, i, *scale, names[i]};
   }
   static const char* need[3] = {"time", "displacement (crosshead extension)", "force (load)"};
+  static const char* field[3] = {"time column", "displacement column", "force column"};
   for (int k = 0; k < 3; ++k) {
     if (!cols[k])
-      throw InputError(file, names_line.number, "", std::string("no ") + need[k] + " column in '" +
-                                                        names_line.text + "'");
+      throw InputError(file, names_line.number, field[k], std::string("no ") + need[k] +
+                                                              " column in '" + names_line.text + "'");
     lay.columns.push_back(*cols[k]);
   }
   return lay;
@@ -237,8 +238,11 @@ void read_rows(const std::string& file, const std::vector<Line>& lines, const La
     };
     const auto cells = split_cells(line.text, lay.separator);
     if (cells.size() != lay.field_count) {
+      std::string which;  // the first needed column the row lacks
+      for (const Column& c : lay.columns)
+        if (c.index >= cells.size() && which.empty()) which = " (no value for " + c.name + ")";
       fail("", "expected " + std::to_string(lay.field_count) + " fields, found " +
-                   std::to_string(cells.size()));
+                   std::to_string(cells.size()) + which);
       continue;
     }
     double v[3];
@@ -265,7 +269,32 @@ void read_rows(const std::string& file, const std::vector<Line>& lines, const La
     r.displacement_m.push_back(v[1]);
     r.force_N.push_back(v[2]);
   }
-  if (r.size() < 3) throw InputError(file, 0, "", "fewer than 3 usable data rows");
+  if (r.size() < 3) {
+    int last = 0;  // the end of the file: where the data ran out
+    for (const Line& l : lines)
+      if (!trim(l.text).empty()) last = l.number;
+    throw InputError(file, last, "", "fewer than 3 usable data rows (" + std::to_string(r.size()) +
+                                         " read, " + std::to_string(r.skipped.size()) + " skipped)");
+  }
+}
+
+// The row naming the time, displacement and force columns: the first with all three known, else
+// the one naming most of them (the error then says which column is missing), else lines.size().
+std::size_t find_names_row(const std::vector<Line>& lines, std::size_t from, char sep, bool& complete) {
+  std::size_t best = lines.size();
+  int best_found = 0;
+  complete = false;
+  for (std::size_t i = from; i < lines.size(); ++i) {
+    int found = 0;
+    for (const auto& c : split_cells(lines[i].text, sep))
+      if (quantity_of(fold(name_and_unit(c, false).first)) != Quantity::other) ++found;
+    if (found >= 3) {
+      complete = true;
+      return i;
+    }
+    if (found > best_found) best = i, best_found = found;
+  }
+  return best;
 }
 
 Recording parse_bluehill(const std::string& file, const std::vector<Line>& lines,
@@ -274,24 +303,22 @@ Recording parse_bluehill(const std::string& file, const std::vector<Line>& lines
   r.file = file;
   r.format = Format::bluehill;
   // Find the column row rather than counting header lines (its length varies between exports).
-  std::size_t names = lines.size();
-  for (std::size_t i = 0; i < lines.size(); ++i) {
+  bool complete = false;
+  const std::size_t names = find_names_row(lines, 0, ',', complete);
+  if (names == lines.size()) {
+    int last = 0;
+    for (const Line& l : lines)
+      if (!trim(l.text).empty()) last = l.number;
+    throw InputError(file, last, "column row",
+                     "Bluehill export without a 'Time,Extension,Load' column row (the file ends in "
+                     "the header block: truncated export?)");
+  }
+  // Header block: `Key : Sub,"value",unit`.
+  for (std::size_t i = 0; i < names; ++i) {
     const auto cells = split_cells(lines[i].text, ',');
-    int found = 0;
-    for (const auto& c : cells) {
-      const Quantity q = quantity_of(fold(name_and_unit(c, false).first));
-      if (q != Quantity::other) ++found;
-    }
-    if (found >= 3) {
-      names = i;
-      break;
-    }
-    // Header block: `Key : Sub,"value",unit`.
     if (cells.size() >= 2 && cells[0].find(':') != std::string::npos)
       r.metadata[cells[0]] = cells[1] + (cells.size() > 2 && !cells[2].empty() ? " " + cells[2] : "");
   }
-  if (names == lines.size())
-    throw InputError(file, 0, "", "Bluehill export without a 'Time,Extension,Load' column row");
   const Line* units = nullptr;
   if (names + 1 < lines.size() && !looks_numeric_row(lines[names + 1].text, ',', false))
     units = &lines[names + 1];
@@ -306,21 +333,14 @@ Recording parse_semicolon(const std::string& file, const std::vector<Line>& line
   Recording r;
   r.file = file;
   r.format = Format::semicolon;
-  std::size_t names = 0;
-  while (names < lines.size() && trim(lines[names].text).empty()) ++names;
+  std::size_t first = 0;
+  while (first < lines.size() && trim(lines[first].text).empty()) ++first;
   // testXpert may put a title block first: the names row is the first with 3 known columns.
-  for (std::size_t i = names; i < lines.size(); ++i) {
-    int found = 0;
-    for (const auto& c : split_cells(lines[i].text, ';'))
-      if (quantity_of(fold(name_and_unit(c, false).first)) != Quantity::other) ++found;
-    if (found >= 3) {
-      names = i;
-      break;
-    }
-    if (i + 1 == lines.size())
-      throw InputError(file, lines[names].number, "",
-                       "semicolon export without a row naming time, displacement and force columns");
-  }
+  bool complete = false;
+  const std::size_t names = find_names_row(lines, first, ';', complete);
+  if (names == lines.size())
+    throw InputError(file, lines[first].number, "column row",
+                     "semicolon export without a row naming time, displacement and force columns");
   const Line* units = nullptr;
   if (names + 1 < lines.size() && !looks_numeric_row(lines[names + 1].text, ';', true))
     units = &lines[names + 1];
@@ -341,10 +361,18 @@ Recording parse_plain(const std::string& file, const std::vector<Line>& lines,
   if (h == lines.size()) throw InputError(file, 0, "", "empty file");
   const auto cells = split_cells(lines[h].text, ',');
   const std::vector<std::string> expected{"time_s", "displacement_mm", "force_N"};
-  if (cells != expected)
+  if (cells != expected) {
+    std::string missing;
+    for (const auto& e : expected)
+      if (std::find(cells.begin(), cells.end(), e) == cells.end())
+        missing += (missing.empty() ? "" : ", ") + e;
+    if (split_cells(lines[h].text, '\t') == expected) missing = "separator: tabs instead of ','";
+    else if (!missing.empty()) missing = "missing column " + missing;
+    else missing = "columns in the wrong order or extra columns";
     throw InputError(file, lines[h].number, "",
                      "expected the header 'time_s,displacement_mm,force_N' (or a Bluehill or "
-                     "semicolon export), got '" + lines[h].text + "'");
+                     "semicolon export), got '" + lines[h].text + "': " + missing);
+  }
   Layout lay;
   lay.separator = ',';
   lay.field_count = 3;
@@ -374,6 +402,10 @@ Recording parse_recording(const std::string& text, const std::string& name,
       bluehill_columns = true;
   }
   if (bluehill_header || bluehill_columns) return parse_bluehill(name, lines, options);
+  if (split_cells(head, ';') == std::vector<std::string>{"time_s", "displacement_mm", "force_N"})
+    throw InputError(name, lines[first].number, "separator",
+                     "the plain format 'time_s,displacement_mm,force_N' separates fields by ',', "
+                     "not ';' (a semicolon export names its columns, e.g. 'Zeit;Weg;Kraft')");
   if (head.find(';') != std::string::npos) return parse_semicolon(name, lines, options);
   return parse_plain(name, lines, options);
 }

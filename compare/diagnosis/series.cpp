@@ -199,6 +199,7 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     t.finish();
     ti.file = (data / file).string();
     if (!fs::exists(ti.file)) t.fail("file", "recording not found: " + ti.file);
+    if (!fs::is_regular_file(ti.file)) t.fail("file", "not a regular file: " + ti.file);
     ti.recording = read_recording(ti.file, ro);
     const auto& r = ti.recording;
     ti.analysed = r.size();

@@ -5,7 +5,11 @@
 //   # expect-field: [rig] span_mm      (the field the message must name)
 //   # expect-message: must be > 0      (optional: a part of the message)
 // (CSV and other formats use the same header with their own comment character: lines before the
-// data starting with "#"; for a series the header is in a file named EXPECT next to series.toml.)
+// data starting with "#"; for a series the header is in a file named EXPECT next to series.toml,
+// with `# named: FILE` for the file the message must name when it is not the folder itself, and
+// every other file in and below that folder belongs to the entry.  Malformed recordings are such
+// series folders, bad_inputs/recordings/<name>/, since `straw diagnose` reads a series folder and
+// a recording keeps its bytes as a lab's export would have them.)
 // The test runs `straw` and checks: non-zero exit, no crash (exit code < 128), the message names
 // the file, the line and the field, and the output folder was not created (no partial results).
 #include <gtest/gtest.h>
@@ -46,6 +50,13 @@ std::map<std::string, std::string> read_header(const fs::path& p) {
   return keys;
 }
 
+// A file in (or below) a folder holding an EXPECT belongs to that series entry.
+bool inside_series(const fs::path& p, const fs::path& root) {
+  for (fs::path d = p.parent_path(); d != root && d.has_relative_path(); d = d.parent_path())
+    if (fs::exists(d / "EXPECT")) return true;
+  return false;
+}
+
 std::vector<Expectation> corpus() {
   std::vector<Expectation> out;
   const fs::path root = fs::path(STRAW_SOURCE_DIR) / "tests/reliability/bad_inputs";
@@ -56,7 +67,7 @@ std::vector<Expectation> corpus() {
       Expectation x{p.parent_path(), p.parent_path(), read_header(p)};
       if (x.keys.count("named")) x.named = p.parent_path() / x.keys["named"];
       out.push_back(x);
-    } else if (!fs::exists(p.parent_path() / "EXPECT")) {
+    } else if (!inside_series(p, root)) {
       out.push_back({p, p, read_header(p)});
     }
   }
