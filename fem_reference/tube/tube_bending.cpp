@@ -419,6 +419,7 @@ class TubeModel {
     }
     support_dof_ = static_cast<types::global_dof_index>(
         std::max_element(w.begin(), w.end()) - w.begin());
+    support_weight_ = w[support_dof_];  // 0: the patch covers no quadrature point (no support)
     support_entries_.clear();
     for (types::global_dof_index i = 0; i < n; ++i)
       if (i != support_dof_ && w[i] != 0.0)
@@ -452,8 +453,10 @@ class TubeModel {
     VectorTools::interpolate_boundary_values(mapping_, dofs_, symmetry_z,
                                              Functions::ZeroFunction<dim>(dim), constraints_,
                                              fe_.component_mask(uz));
-    constraints_.add_line(support_dof_);
-    constraints_.add_entries(support_dof_, support_entries_);
+    if (support_weight_ > 0) {  // else no support: check_rigid_modes() reports it
+      constraints_.add_line(support_dof_);
+      constraints_.add_entries(support_dof_, support_entries_);
+    }
     for (const auto& [dof, g] : active) {
       constraints_.add_line(dof);
       constraints_.set_inhomogeneity(dof, g);
@@ -670,7 +673,70 @@ class TubeModel {
 
   const TubeGeometry& geometry() const { return geo_; }
   const Patch& load_patch() const { return load_patch_; }
+  /// Before solving: the constraints (symmetry planes, supports) must remove the six rigid-body
+  /// modes of the quarter tube, otherwise K is singular (a direct solver returns garbage or NaN,
+  /// CG does not converge).  M = residual of every constraint line for every mode (translations,
+  /// and rotations scaled by the half length); G = M^T M is singular exactly when a combination of
+  /// modes satisfies every constraint.  Throws naming the first free mode and `why`.
+  void check_rigid_modes(const std::string& why) const {
+    const Quadrature<dim> unit_points(fe_.get_unit_support_points());
+    FEValues<dim> fv(mapping_, fe_, unit_points, update_quadrature_points);
+    std::vector<types::global_dof_index> idx(fe_.n_dofs_per_cell());
+    std::vector<std::array<double, 6>> modes(relevant_.n_elements());
+    const double L = geo_.half_length;
+    for (const auto& cell : dofs_.active_cell_iterators()) {
+      if (cell->is_artificial()) continue;
+      fv.reinit(cell);
+      cell->get_dof_indices(idx);
+      for (unsigned i = 0; i < idx.size(); ++i) {
+        if (!relevant_.is_element(idx[i])) continue;
+        const unsigned c = fe_.system_to_component_index(i).first;
+        const Point<dim>& p = fv.quadrature_point(i);
+        const double rx[3] = {0.0, -p[2], p[1]}, ry[3] = {p[2], 0.0, -p[0]},
+                     rz[3] = {-p[1], p[0], 0.0};
+        modes[relevant_.index_within_set(idx[i])] = {{c == 0 ? 1.0 : 0.0, c == 1 ? 1.0 : 0.0,
+                                                      c == 2 ? 1.0 : 0.0, rx[c] / L, ry[c] / L,
+                                                      rz[c] / L}};
+      }
+    }
+    std::array<double, 36> G{};
+    for (const auto& line : constraints_.get_lines()) {
+      if (!owned_.is_element(line.index)) continue;
+      std::array<double, 6> r = modes[relevant_.index_within_set(line.index)];
+      for (const auto& [j, a] : line.entries) {
+        if (!relevant_.is_element(j)) continue;
+        const auto& mj = modes[relevant_.index_within_set(j)];
+        for (unsigned m = 0; m < 6; ++m) r[m] -= a * mj[m];
+      }
+      for (unsigned a = 0; a < 6; ++a)
+        for (unsigned b = 0; b < 6; ++b) G[6 * a + b] += r[a] * r[b];
+    }
+    for (double& g : G) g = Utilities::MPI::sum(g, comm_);
+    // Cholesky with a relative pivot threshold: a vanishing pivot k means mode k (combined with
+    // the modes before it) is left free.
+    static const char* names[6] = {"translation along x", "vertical translation (along y)",
+                                   "translation along the axis (z)", "rotation about x",
+                                   "rotation about y", "rotation about the axis (z)"};
+    double scale = 0;
+    for (unsigned k = 0; k < 6; ++k) scale = std::max(scale, G[7 * k]);
+    std::array<double, 36> C{};
+    for (unsigned k = 0; k < 6; ++k) {
+      double d = G[7 * k];
+      for (unsigned j = 0; j < k; ++j) d -= C[6 * k + j] * C[6 * k + j];
+      if (!(d > 1e-10 * scale))
+        throw std::runtime_error("FE system singular: the constraints leave the " +
+                                 std::string(names[k]) + " of the tube free (" + why + ")");
+      C[7 * k] = std::sqrt(d);
+      for (unsigned i = k + 1; i < 6; ++i) {
+        double v = G[6 * i + k];
+        for (unsigned j = 0; j < k; ++j) v -= C[6 * i + j] * C[6 * k + j];
+        C[6 * i + k] = v / C[7 * k];
+      }
+    }
+  }
+
   const Patch& support_patch() const { return support_patch_; }
+  double support_weight() const { return support_weight_; }
   unsigned long n_dofs() const { return dofs_.n_dofs(); }
   unsigned long n_cells() const { return tria_.n_global_active_cells(); }
   const IndexSet& owned() const { return owned_; }
@@ -710,6 +776,7 @@ class TubeModel {
   DoFHandler<dim> dofs_;
   SymmetricTensor<4, dim> C_;
   Patch load_patch_, support_patch_;
+  double support_weight_ = 0;
   IndexSet owned_, relevant_;
   AffineConstraints<double> constraints_;
   TrilinosWrappers::SparseMatrix matrix_, matrix_full_;
@@ -725,6 +792,18 @@ double peak_memory_MB(MPI_Comm comm) {
   Utilities::System::MemoryStats stats;
   Utilities::System::get_memory_stats(stats);
   return Utilities::MPI::max(static_cast<double>(stats.VmHWM) / 1024.0, comm);
+}
+
+std::string patch_message(const TubeCase& c, const std::string& which) {
+  const bool load = which == "load";
+  const double len = load ? c.fem.load_patch_length_m : c.fem.support_patch_length_m;
+  const double ang = load ? c.fem.load_patch_angle_rad : c.fem.support_patch_angle_rad;
+  return (c.source.empty() ? std::string() : c.source + ": ") + "the " + which +
+         " patch covers no quadrature point of the mesh, so the tube has no " +
+         (load ? "load" : "support") + ": [fem] " + which + "_patch_length_mm = " +
+         std::to_string(1e3 * len) + ", " + which + "_patch_angle_deg = " +
+         std::to_string(ang * 180.0 / 3.14159265358979323846) +
+         " (widen the patch or refine the mesh)";
 }
 
 void check_deflection(double d, const char* what) {
@@ -765,6 +844,11 @@ TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
     model.setup_matrix();
     const double I_load = model.patch_integral(model.load_patch());
     const double I_sup = model.patch_integral(model.support_patch());
+    // A patch narrower than the spacing of the face quadrature points carries no traction: the
+    // load would be 0/0 (a NaN solution), and without the support patch the tube has no support.
+    if (!(I_load > 0)) throw std::runtime_error(patch_message(c, "load"));
+    if (!(I_sup > 0)) throw std::runtime_error(patch_message(c, "support"));
+    model.check_rigid_modes("symmetry planes and the fixed point at (r_out, 0, 0)");
     const Patch lp = model.load_patch(), sp = model.support_patch();
     const double Fq = F / 4.0;
     Timer t;
@@ -785,6 +869,9 @@ TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
     // Displacement control: the indenter lowered by the evaluation deflection (the response is
     // nonlinear in d as the contact zone grows; the slopes are secants at that deflection).
     model.prepare_contact();
+    model.check_rigid_modes(model.support_weight() > 0
+                                ? "symmetry planes and the support patch"
+                                : patch_message(c, "support"));
     d_contact = c.evaluation.deflection_m;
     Timer t;
     F_contact = model.solve_contact(d_contact, u, r.active_set_iterations);

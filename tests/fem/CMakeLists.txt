@@ -5,5 +5,6 @@ if(STRAW_WITH_FEM)
 straw_add_test(test_fem_beam SOURCES test_beam.cpp test_convergence.cpp
   LIBS straw_fem LABELS quick)
 straw_add_test(test_fem_tube SOURCES test_tube.cpp LIBS straw_fem LABELS quick)
+straw_add_test(test_fem_singular SOURCES test_singular.cpp LIBS straw_fem LABELS quick)
 straw_add_test(test_fem_mpi SOURCES test_mpi.cpp LIBS straw_fem LABELS slow)
 endif()
