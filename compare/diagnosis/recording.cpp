@@ -280,18 +280,14 @@ void read_rows(const std::string& file, const std::vector<Line>& lines, const La
 
 // The row naming the time, displacement and force columns: the first with all three known, else
 // the one naming most of them (the error then says which column is missing), else lines.size().
-std::size_t find_names_row(const std::vector<Line>& lines, std::size_t from, char sep, bool& complete) {
+std::size_t find_names_row(const std::vector<Line>& lines, std::size_t from, char sep) {
   std::size_t best = lines.size();
   int best_found = 0;
-  complete = false;
   for (std::size_t i = from; i < lines.size(); ++i) {
     int found = 0;
     for (const auto& c : split_cells(lines[i].text, sep))
       if (quantity_of(fold(name_and_unit(c, false).first)) != Quantity::other) ++found;
-    if (found >= 3) {
-      complete = true;
-      return i;
-    }
+    if (found >= 3) return i;
     if (found > best_found) best = i, best_found = found;
   }
   return best;
@@ -303,8 +299,7 @@ Recording parse_bluehill(const std::string& file, const std::vector<Line>& lines
   r.file = file;
   r.format = Format::bluehill;
   // Find the column row rather than counting header lines (its length varies between exports).
-  bool complete = false;
-  const std::size_t names = find_names_row(lines, 0, ',', complete);
+  const std::size_t names = find_names_row(lines, 0, ',');
   if (names == lines.size()) {
     int last = 0;
     for (const Line& l : lines)
@@ -336,8 +331,7 @@ Recording parse_semicolon(const std::string& file, const std::vector<Line>& line
   std::size_t first = 0;
   while (first < lines.size() && trim(lines[first].text).empty()) ++first;
   // testXpert may put a title block first: the names row is the first with 3 known columns.
-  bool complete = false;
-  const std::size_t names = find_names_row(lines, first, ';', complete);
+  const std::size_t names = find_names_row(lines, first, ';');
   if (names == lines.size())
     throw InputError(file, lines[first].number, "column row",
                      "semicolon export without a row naming time, displacement and force columns");
