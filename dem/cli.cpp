@@ -15,13 +15,15 @@ namespace straw::dem {
 
 namespace {
 
-void run_case(const std::string& path, const std::string& out, bool rig_speed, double speed_scale, bool quiet) {
+void run_case(const std::string& path, const std::string& out, bool rig_speed, double speed_scale, bool quiet,
+              int threads) {
   DemBendingCase c = load_dem_bending_case(path);
   if (rig_speed) c = with_rig_speed(c);                         // the laboratory's speed from [rig]
   if (speed_scale != 1.0) c = with_speed_scale(c, speed_scale);  // rate studies
   RunOptions o;
   o.output_dir = out;
   o.progress = !quiet;
+  o.threads = threads;
   const DemBendingResult r = run_dem_bending_test(c, o);
   std::printf("%s: topology %s, %ld bonds (%d per middle interface), dt = %.3g s, %ld steps, %.2f s\n",
               path.c_str(), r.topology.c_str(), r.bonds_total,
@@ -96,12 +98,15 @@ void register_commands(CLI::App& app, CLI::App& bench_app) {
   static std::string case_path, out_dir = "out/dem";
   static bool rig_speed = false, quiet = false;
   static double speed_scale = 1.0;
+  static int threads = 1;
   cmd->add_option("case", case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/)");
   cmd->add_flag("--rig-speed", rig_speed, "load at the rig's speed ([rig] speed_mm_per_min), e.g. 10 mm/min");
   cmd->add_option("--speed-scale", speed_scale, "multiply the loading speed (rate studies)")->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", quiet, "no progress line");
-  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet); });
+  cmd->add_option("--threads", threads, "threads for the bond update (results identical for any count)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet, threads); });
 
   auto* b = bench_app.add_subcommand("dem", "DEM engine: steps/s and bond updates/s");
   static std::string bench_case = "cases/paper/bending.toml";

@@ -45,6 +45,7 @@ DemBendingCase load_dem_bending_case(const std::string& path);
 struct RunOptions {
   std::string output_dir;  // "" = write nothing (sweeps), else CSV, JSON and VTK go here
   bool progress = false;   // progress line on stderr
+  int threads = 1;         // threads of the bond update (results are identical for any count)
 };
 
 /// What a run produced.  Curves are sampled at the recording interval.
@@ -58,6 +59,10 @@ struct DemBendingResult {
   double r_squared = 0;             // linearity of that fit
   std::vector<int> bonds_per_interface;
   int broken_bonds = 0;
+  int broken_bonds_in_evaluation = 0;    // broken up to Evaluation::deflection_m (the fit's range)
+  int broken_bonds_at_first_break = 0;   // how many broke in the step of the first breakage
+  double first_break_deflection_m = 0;   // centreline deflection when bonds first broke
+  double first_break_force_N = 0;
   double dt_s = 0;
   long steps = 0;
   double wall_s = 0;

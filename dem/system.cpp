@@ -1,5 +1,7 @@
 #include "system.h"
 
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -176,6 +178,32 @@ void System::sphere_forces() {
   }
 }
 
+void System::bond_forces() {
+  transform_bond_points(bonds, R_);
+  const std::size_t n = bonds.size(), nb = bodies.size();
+  int broken[2] = {0, 0};
+  auto half = [&](int h) {
+    half_F_[h].assign(nb, Vec3::Zero());
+    half_T_[h].assign(nb, Vec3::Zero());
+    broken[h] = update_bond_range(bonds, *bond_law, bodies, dt, h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n,
+                                  half_F_[h], half_T_[h]);
+  };
+  // A thread per step costs ~10-20 us; worth it only when the bonds take far longer.
+  if (threads > 1 && n >= 1024) {
+    std::thread second([&] { half(1); });
+    half(0);
+    second.join();
+  } else {
+    half(0);
+    half(1);
+  }
+  for (std::size_t i = 0; i < nb; ++i) {
+    F_[i] += half_F_[0][i] + half_F_[1][i];
+    T_[i] += half_T_[0][i] + half_T_[1][i];
+  }
+  broken_bonds += broken[0] + broken[1];
+}
+
 void System::step() {
   if (!initialised_) throw std::logic_error("System::step before initialise()");
   if (candidates_stale()) rebuild_candidates();
@@ -185,7 +213,7 @@ void System::step() {
     F_[i] = bodies[i].mass * gravity + external_force[i];
     T_[i].setZero();
   }
-  if (bonds.size() > 0) broken_bonds += update_bonds(bonds, *bond_law, bodies, R_, dt, F_, T_);
+  if (bonds.size() > 0) bond_forces();
   if (sphere_wall) wall_forces();
   if (sphere_sphere) sphere_forces();
   for (std::size_t i = 0; i < nb; ++i) {

@@ -37,6 +37,9 @@ class System {
   std::optional<HertzMindlin> sphere_wall;    // contact law sphere-wall
   std::optional<HertzMindlin> sphere_sphere;  // contact law between spheres of different bodies
   bool skip_bonded_pairs = true;  // no sphere-sphere contact between bodies joined by a bond
+  /// Threads for the bond update.  The bonds are always cut into the same two halves, each summed
+  /// into its own accumulators and added in a fixed order, so results do not depend on this.
+  int threads = 1;
 
   double dt = 0;
   Vec3 gravity = Vec3::Zero();
@@ -65,8 +68,11 @@ class System {
   void wall_forces();
   void sphere_forces();
 
+  void bond_forces();
+
   std::vector<Mat3> R_;
   std::vector<Vec3> F_, T_;
+  std::vector<Vec3> half_F_[2], half_T_[2];  // bond forces of each half of the bonds
   double skin_ = 0;
   std::vector<Vec3> ref_x_;
   std::vector<Quat> ref_q_;

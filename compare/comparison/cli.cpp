@@ -19,8 +19,9 @@ namespace straw::comparison {
 namespace {
 
 #ifdef STRAW_HAVE_FEM
-int compare_command(const std::string& case_path, const std::string& out, bool quiet, bool studies) {
+int compare_command(const std::string& case_path, const std::string& out, bool quiet, bool studies, int threads) {
   CompareOptions o;
+  o.threads = threads;
   o.out_dir = out;
   o.progress = !quiet;
   o.studies = studies;
@@ -71,10 +72,13 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     c->add_option("case", *case_path, "case file (TOML)")->required();
     c->add_option("--out", *out, "output folder");
     auto no_studies = std::make_shared<bool>(false);
+    auto threads = std::make_shared<int>(1);
+    c->add_option("--threads", *threads, "DEM bond-update threads (results identical for any count)")
+        ->check(CLI::PositiveNumber);
     c->add_flag("--quiet", *quiet, "no progress line");
     c->add_flag("--no-studies", *no_studies, "skip the studies listed under [compare] (span, convergence)");
     c->callback([=]() {
-      const int rc = compare_command(*case_path, *out, *quiet, !*no_studies);
+      const int rc = compare_command(*case_path, *out, *quiet, !*no_studies, *threads);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });
   }
@@ -103,10 +107,13 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     auto out = std::make_shared<std::string>("out/bench_compare");
     c->add_option("case", *case_path, "case file");
     c->add_option("--out", *out, "output folder");
+    auto threads = std::make_shared<int>(2);
+    c->add_option("--threads", *threads, "DEM bond-update threads")->check(CLI::PositiveNumber);
     c->callback([=]() {
       const auto t0 = std::chrono::steady_clock::now();
       CompareOptions o;
       o.out_dir = *out;
+      o.threads = *threads;
       run_comparison(*case_path, o);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::cout << "straw bench compare: " << *case_path << ": " << s << " s wall\n";

@@ -94,11 +94,12 @@ struct SideBySide {
 };
 
 SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
-                            const std::string& dir, bool progress, bool run_fem = true) {
+                            const std::string& dir, bool progress, int threads, bool run_fem = true) {
   SideBySide r;
   dem::RunOptions dopt;
   dopt.output_dir = dir.empty() ? "" : dir + "/dem";
   dopt.progress = progress;
+  dopt.threads = threads;
   r.dem = dem::run_dem_bending_test(dc, dopt);
   if (run_fem) {
     fem::TubeOptions fopt;
@@ -151,7 +152,7 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   if (cs.bonds == "mapped") map_bonds_from_material(dc, tc);
 
   make_directories(opt.out_dir);
-  const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress);
+  const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress, opt.threads);
 
   auto q = [&](const std::string& name, double dem, double fem, double beam, std::string why) {
     return Quantity{name, dem, fem, beam, cs.gates.reference, cs.gates.tolerance_for(name),

@@ -15,6 +15,7 @@ struct CompareOptions {
   std::string out_dir;
   bool progress = false;
   bool studies = true;  // run the studies listed under [compare] (span, resolution, rate)
+  int threads = 1;      // DEM bond-update threads of the main run (results identical for any count)
 };
 
 /// Check the [compare] section of a case file (errors: file, line, key) without running anything.

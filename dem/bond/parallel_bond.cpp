@@ -67,15 +67,24 @@ void BondSet::add(int a, int b, const Vec3& pa, const Vec3& pb, const std::vecto
 int update_bonds(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
                  const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force,
                  std::vector<Vec3>& torque) {
-  int newly_broken = 0;
+  transform_bond_points(B, R);
+  return update_bond_range(B, law, bodies, dt, 0, B.size(), force, torque);
+}
+
+void transform_bond_points(BondSet& B, const std::vector<Mat3>& R) {
   for (std::size_t p = 0; p < B.point_body.size(); ++p) B.point_arm[p] = R[B.point_body[p]] * B.point_local[p];
+}
+
+int update_bond_range(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
+                      double dt, std::size_t begin, std::size_t end, std::vector<Vec3>& force,
+                      std::vector<Vec3>& torque) {
+  int newly_broken = 0;
   // A bond cannot break while a cheap upper bound of both stresses (Cauchy-Schwarz on
   // |F|/A + |M| 2R/J, which bounds sigma and tau) stays below the lower strength: no square roots.
   const double s_min = std::min(law.parameters().critical_normal_stress_Pa, law.parameters().critical_shear_stress_Pa);
   const double inv_A = 1.0 / law.area(), two_R_J = 2.0 * law.parameters().disk_radius_m / law.polar_moment();
   const double safe2 = 0.5 * s_min * s_min;
-  const std::size_t n_bonds = B.size();
-  for (std::size_t i = 0; i < n_bonds; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (B.broken[i]) continue;
     const int a = B.body_a[i], b = B.body_b[i];
     const RigidBody& A = bodies[a];

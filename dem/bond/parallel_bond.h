@@ -103,6 +103,14 @@ int update_bonds(BondSet& bonds, const ParallelBondLaw& law, const std::vector<R
                  const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force,
                  std::vector<Vec3>& torque);
 
+/// The same in two parts, for threads: the shared anchor points are transformed once (R: each
+/// body's rotation), then any range [begin, end) of bonds is updated, adding to its own force and
+/// torque arrays.  Ranges touch disjoint bonds and read the points only, so they may run at once.
+void transform_bond_points(BondSet& bonds, const std::vector<Mat3>& R);
+int update_bond_range(BondSet& bonds, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
+                      double dt, std::size_t begin, std::size_t end, std::vector<Vec3>& force,
+                      std::vector<Vec3>& torque);
+
 /// Elastic energy stored in the intact bonds (J).
 double bond_strain_energy(const BondSet& bonds, const ParallelBondLaw& law);
 

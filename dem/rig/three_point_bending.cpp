@@ -152,6 +152,8 @@ void ThreePointBending::start_loading() {
 }
 
 DemBendingResult ThreePointBending::run(const RunOptions& opt) {
+  if (opt.threads < 1) throw std::invalid_argument("RunOptions::threads must be >= 1");
+  system_.threads = opt.threads;
   const auto t0 = std::chrono::steady_clock::now();
   System& s = system_;
   const SolverSettings& so = *case_.solver;
@@ -203,6 +205,9 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   double next_record = 0;
   auto last_progress = t0;
   const long check_every = 200;
+  // Bond breakage: where it starts, and whether the straw then loses its load (a cascade).
+  int broken_seen = s.broken_bonds;
+  double peak_force = 0;
   while (true) {
     const double ind_disp = z_ind0 - s.walls[indenter_].origin.z();
     const double defl = raw_deflection() - baseline_;
@@ -235,6 +240,29 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
     s.walls[indenter_].velocity = Vec3(0, 0, -speed_ * ramp);
     s.step();
     work += force * speed_ * ramp * s.dt;
+    peak_force = std::max(peak_force, force);
+    if (s.broken_bonds > broken_seen) {
+      if (r.broken_bonds_at_first_break == 0) {
+        r.first_break_deflection_m = defl;
+        r.first_break_force_N = force;
+        r.broken_bonds_at_first_break = s.broken_bonds - broken_seen;
+      }
+      broken_seen = s.broken_bonds;
+      if (defl <= d_eval) r.broken_bonds_in_evaluation = broken_seen;
+    }
+    // A cascade: once bonds break, the force falls well below its peak while the indenter keeps
+    // going; within the evaluated range there is then no elastic line to read a modulus off.
+    if (broken_seen > 0 && force < 0.8 * peak_force && defl <= d_eval) {
+      std::ostringstream o;
+      o << case_.source << ": bond-breakage cascade at a centreline deflection of " << defl * 1e3
+        << " mm, before the evaluation deflection " << d_eval * 1e3 << " mm: " << broken_seen
+        << " bonds broke (the first at " << r.first_break_deflection_m * 1e3 << " mm, F = "
+        << r.first_break_force_N << " N) and the force fell to " << force << " N from its peak "
+        << peak_force << " N.  The straw failed; Eq. 6 has no elastic line to use.  The bond stresses "
+           "exceeded [dem.bond] critical_normal_stress_MPa / critical_shear_stress_MPa (Eq. 4-5): raise "
+           "them or evaluate at a smaller [evaluation] deflection_mm";
+      throw std::runtime_error(o.str());
+    }
     if (s.step_count % check_every == 0) {
       check_blow_up(work);
       if (opt.progress) {
@@ -316,6 +344,11 @@ nlohmann::json DemBendingResult::to_json() const {
   j["bonds_per_interface"] = bonds_per_interface;
   j["bonds_total"] = bonds_total;
   j["broken_bonds"] = broken_bonds;
+  j["broken_bonds_in_evaluation"] = broken_bonds_in_evaluation;
+  if (broken_bonds > 0) {
+    j["first_break_deflection_mm"] = 1e3 * first_break_deflection_m;
+    j["first_break_force_N"] = first_break_force_N;
+  }
   j["topology"] = topology;
   j["bond_pairing"] = bond_pairing;
   j["dt_s"] = dt_s;

@@ -136,6 +136,49 @@ TEST(DemRun, SameCaseTwiceIsBitwiseIdentical) {
   EXPECT_EQ(r1.system().bonds.force, r2.system().bonds.force);
 }
 
+TEST(DemRun, BondThreadsDoNotChangeAnyBit) {
+  // The bonds are always cut into the same two halves with their own accumulators, so one or two
+  // threads give the same state bit for bit (contact topology: 4560 bonds, above the threading
+  // threshold).
+  const DemBendingCase c = parse(small_case("contact"));
+  ThreePointBending one(c), two(c);
+  one.system().threads = 1;
+  two.system().threads = 2;
+  one.start_loading();
+  two.start_loading();
+  for (int i = 0; i < 400; ++i) {
+    one.system().step();
+    two.system().step();
+  }
+  ASSERT_GE(one.system().bonds.size(), 1024u);
+  for (std::size_t i = 0; i < one.system().bodies.size(); ++i) {
+    EXPECT_EQ(one.system().bodies[i].x, two.system().bodies[i].x);
+    EXPECT_EQ(one.system().bodies[i].w, two.system().bodies[i].w);
+  }
+  EXPECT_EQ(one.system().bonds.force, two.system().bonds.force);
+  EXPECT_EQ(one.system().bonds.moment, two.system().bonds.moment);
+}
+
+TEST(DemRun, BreakageCascadeBeforeTheEvaluationIsExplained) {
+  // Strengths far below the bond stresses of a 0.05 mm deflection: the axis straw's middle bond
+  // breaks, the two halves hinge and the force collapses.  Not a modulus: an error that says so.
+  DemBendingCase c = parse(small_case("axis"));
+  c.bond.critical_normal_stress_Pa = 2e3;
+  c.bond.critical_shear_stress_Pa = 1e3;
+  try {
+    run_dem_bending_test(c);
+    FAIL() << "no cascade reported";
+  } catch (const std::runtime_error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("bond-breakage cascade"), std::string::npos) << w;
+    EXPECT_NE(w.find("critical_normal_stress_MPa"), std::string::npos) << w;
+  }
+  // Strong bonds: nothing breaks, nothing reported.
+  const DemBendingResult ok = run_dem_bending_test(parse(small_case("axis")));
+  EXPECT_EQ(ok.broken_bonds, 0);
+  EXPECT_EQ(ok.broken_bonds_in_evaluation, 0);
+}
+
 TEST(DemRun, BlowUpIsDetectedAndNamesTheStep) {
   const DemBendingCase c = parse(small_case("axis", "time_step_s = 2e-5\n"));
   try {
