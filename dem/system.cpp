@@ -178,6 +178,27 @@ void System::sphere_forces() {
   }
 }
 
+StepWorker::StepWorker() : thread_([this] { loop(); }) {}
+
+StepWorker::~StepWorker() {
+  stop_ = true;
+  go_.fetch_add(1, std::memory_order_release);
+  go_.notify_one();
+  thread_.join();
+}
+
+void StepWorker::loop() {
+  unsigned seen = 0;
+  while (true) {
+    go_.wait(seen, std::memory_order_acquire);
+    seen = go_.load(std::memory_order_acquire);
+    if (stop_) return;
+    job_(job_arg_);
+    done_.store(true, std::memory_order_release);
+    done_.notify_one();
+  }
+}
+
 void System::bond_forces() {
   transform_bond_points(bonds, R_);
   const std::size_t n = bonds.size(), nb = bodies.size();
@@ -188,11 +209,11 @@ void System::bond_forces() {
     broken[h] = update_bond_range(bonds, *bond_law, bodies, dt, h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n,
                                   half_F_[h], half_T_[h]);
   };
-  // A thread per step costs ~10-20 us; worth it only when the bonds take far longer.
+  // Waking the worker costs a few microseconds; worth it only when the bonds take far longer.
   if (threads > 1 && n >= 1024) {
-    std::thread second([&] { half(1); });
-    half(0);
-    second.join();
+    if (!worker_.worker) worker_.worker = std::make_unique<StepWorker>();
+    auto second = [&] { half(1); };
+    worker_.worker->run(second, [&] { half(0); });
   } else {
     half(0);
     half(1);

@@ -8,7 +8,10 @@
 // independent, so many run in parallel threads; the order of every sum is fixed (deterministic).
 #pragma once
 
+#include <atomic>
+#include <memory>
 #include <optional>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -24,6 +27,36 @@ struct Sphere {
   int body;
   Vec3 local;  // centre in the body frame
   double radius;
+};
+
+/// A thread that runs one job per call of run() while the caller does its own share, woken through
+/// atomic wait/notify (a futex: far cheaper than starting a thread every step).
+class StepWorker {
+ public:
+  StepWorker();
+  ~StepWorker();
+  StepWorker(const StepWorker&) = delete;
+  StepWorker& operator=(const StepWorker&) = delete;
+  /// Starts `job` on the worker, runs `own` here, returns when both are done.
+  template <class Job, class Own>
+  void run(Job& job, Own&& own) {
+    job_ = [](void* j) { (*static_cast<Job*>(j))(); };
+    job_arg_ = &job;
+    done_.store(false, std::memory_order_relaxed);
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_one();
+    own();
+    while (!done_.load(std::memory_order_acquire)) done_.wait(false, std::memory_order_acquire);
+  }
+
+ private:
+  void loop();
+  void (*job_)(void*) = nullptr;
+  void* job_arg_ = nullptr;
+  std::atomic<unsigned> go_{0};
+  std::atomic<bool> done_{false};
+  bool stop_ = false;
+  std::thread thread_;
 };
 
 class System {
@@ -73,6 +106,13 @@ class System {
   std::vector<Mat3> R_;
   std::vector<Vec3> F_, T_;
   std::vector<Vec3> half_F_[2], half_T_[2];  // bond forces of each half of the bonds
+  /// The second bond thread (threads > 1); a copied System starts its own.
+  struct WorkerSlot {
+    std::unique_ptr<StepWorker> worker;
+    WorkerSlot() = default;
+    WorkerSlot(const WorkerSlot&) {}
+    WorkerSlot& operator=(const WorkerSlot&) { return *this; }
+  } worker_;
   double skin_ = 0;
   std::vector<Vec3> ref_x_;
   std::vector<Quat> ref_q_;
