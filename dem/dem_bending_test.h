@@ -110,6 +110,7 @@ DemBendingCase with_units(const DemBendingCase& c, int units);
 DemBendingCase with_unit_height(const DemBendingCase& c, double height_m);
 DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres);
 double unit_height_m(const DemBendingCase& c);
+int unit_count(const DemBendingCase& c);
 int spheres_per_ring(const DemBendingCase& c);
 
 /// The bond network of a straw as a beam (closed form: dem/straw/bond_beam_mapping.h).

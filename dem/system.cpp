@@ -1,7 +1,5 @@
 #include "system.h"
 
-#include <thread>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>

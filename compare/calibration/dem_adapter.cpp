@@ -48,10 +48,9 @@ ClosedFormRoute dem_closed_form_route(const std::string& case_path) {
     dem::DemBendingCase c = *base;
     set_bond_parameters(c, start);
     const dem::BeamRigidities beam = dem::bond_network_beam(c);
-    const int units = static_cast<int>(std::lround(c.specimen.length_m / beam.pitch_m));
     const double L = c.rig.span_m;
     const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
-    const double predicted = modulus_eq6(beam.discrete_chain_slope_N_per_m(L, units), L, I);
+    const double predicted = modulus_eq6(beam.discrete_chain_slope_N_per_m(L, dem::unit_count(c)), L, I);
     const double scale = target_Pa / predicted;
     nlohmann::json p = start;
     p["normal_stiffness_per_area_N_per_m3"] = scale * c.bond.normal_stiffness_per_area_N_per_m3;

@@ -122,27 +122,29 @@ std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const 
                                  dem_what + "h = 1 / spheres per ring.", "spheres_per_ring", "steps",
                                  false, m, 1, "centreline"));
   }
-  if (choice.dem_time_step) {
+  // Time step and loading speed: the case's setting, a half and a quarter of it; the setting is h.
+  auto scaled = [&](auto variant, const char* what, double dem::DemBendingResult::*setting, double unit) {
     std::vector<Member> m;
     for (double f : {1.0, 0.5, 0.25}) {
-      const auto r = run_dem(dem::with_time_step_scale(dc, f), "time step x", f, progress);
-      m.push_back(dem_member(1e9 * r.dt_s, r.dt_s, r));
+      const auto r = run_dem(variant(dc, f), what, f, progress);
+      m.push_back(dem_member(unit * (r.*setting), r.*setting, r));
     }
+    return m;
+  };
+  if (choice.dem_time_step)
     out.push_back(sequence_study("convergence_dem_time_step", "DEM time step",
-                                 dem_what + "The case's time step, a half and a quarter of it.",
-                                 "dt_ns", "steps", true, m, 0, "centreline"));
-  }
-  if (choice.dem_loading_rate) {
-    std::vector<Member> m;
-    for (double f : {1.0, 0.5, 0.25}) {
-      const auto r = run_dem(dem::with_speed_scale(dc, f), "loading speed x", f, progress);
-      m.push_back(dem_member(1e3 * r.loading_speed_m_per_s, r.loading_speed_m_per_s, r));
-    }
+                                 dem_what + "The case's time step, a half and a quarter of it.", "dt_ns",
+                                 "steps", true,
+                                 scaled(dem::with_time_step_scale, "time step x", &dem::DemBendingResult::dt_s, 1e9),
+                                 0, "centreline"));
+  if (choice.dem_loading_rate)
     out.push_back(sequence_study("convergence_dem_loading_rate", "DEM loading rate",
                                  dem_what + "The case's loading speed, a half and a quarter of it: "
                                             "the quasi-static limit is the extrapolated value.",
-                                 "speed_mm_per_s", "steps", true, m, 0, "centreline"));
-  }
+                                 "speed_mm_per_s", "steps", true,
+                                 scaled(dem::with_speed_scale, "loading speed x",
+                                        &dem::DemBendingResult::loading_speed_m_per_s, 1e3),
+                                 0, "centreline"));
   const std::string fem_what = "FE Eq. 6 modulus on the section-averaged midspan deflection and on the load patch. ";
   // The FE sequences: the case's own setting is the member whose refinement (h) or degree (p) it has.
   auto fem_study = [&](bool h_kind) {

@@ -39,7 +39,8 @@ CompareSettings read_compare_settings(const Table& root) {
   if (auto c = root.optional_table("compare")) {
     s.gates = read_gates(*c, quantity_names);
     s.bonds = c->choice_or("bonds", {"case", "mapped"}, "case");
-    if (c->has("span_ratios")) s.span_ratios = c->number_array("span_ratios", positive);
+    // Each span's straw must be several diameters long next to the 8 mm indenter and the supports.
+    if (c->has("span_ratios")) s.span_ratios = c->number_array("span_ratios", Bounds{5.0, 200.0, false, false});
     s.study_fem = c->boolean_or("study_fem", true);
     s.convergence = read_convergence_choice(*c);
     if (s.convergence.dem_unit_height && s.bonds != "mapped")

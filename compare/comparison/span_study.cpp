@@ -41,9 +41,6 @@ SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc
   for (double r : ratios) {
     const int units = static_cast<int>(std::lround((r * D + 2 * c) / h));
     const double length = units * h, L = length - 2 * c;
-    if (!(L > 4 * D))
-      throw std::invalid_argument("[compare] span_ratios: L/D = " + std::to_string(r) +
-                                  " leaves a span of " + std::to_string(1e3 * L) + " mm (needs > 4 D)");
     const dem::DemBendingCase dc = dem::with_units(dc0, units);  // equally quasi-static (see there)
     fem::TubeCase tc = tc0;
     tc.specimen.length_m = length;

@@ -89,6 +89,7 @@ DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres) {
 }
 
 double unit_height_m(const DemBendingCase& c) { return c.model->unit.height_m; }
+int unit_count(const DemBendingCase& c) { return c.model->unit.units; }
 int spheres_per_ring(const DemBendingCase& c) { return c.model->unit.spheres_per_ring; }
 
 }  // namespace straw::dem
