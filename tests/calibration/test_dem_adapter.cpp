@@ -30,7 +30,7 @@ TEST(DemAdapter, PassesBondParametersAndReturnsTheEngineModulus) {
 TEST(DemClosedFormRoute, HitsTheTargetInClosedFormAndTheDemFollows) {
   // The route scales k_nb and k_tb together so that the bond network as a beam gives the target;
   // a DEM run of the same straw then lands near it (the gap is what the beam leaves out: contact
-  // at the supports, loading dynamics).  Axis straw of the calibration tests, target 1.9363 GPa.
+  // at the supports).  Axis straw of the calibration tests, target 1.9363 GPa.
   const std::string path = STRAW_SOURCE_DIR "/compare/calibration/cases/axis_chain.toml";
   const ClosedFormRoute route = dem_closed_form_route(path);
   const nlohmann::json start = {{"disk_radius_m", 2.11e-3},
@@ -45,7 +45,9 @@ TEST(DemClosedFormRoute, HitsTheTargetInClosedFormAndTheDemFollows) {
   auto c = straw::dem::load_dem_bending_case(path);
   c.bond.normal_stiffness_per_area_N_per_m3 = kn;
   c.bond.shear_stiffness_per_area_N_per_m3 = kt;
-  const auto r = straw::dem::run_dem_bending_test(c);
+  // The static answer of the same DEM model (quasi-static route, the explicit run's slow limit to
+  // 0.1 %, tests/dem QuasiStatic.*): the explicit run at the target stiffness takes 20 s.
+  const auto r = straw::dem::run_dem_bending_test(straw::dem::with_method(c, "quasi_static"));
   std::printf("closed-form route: k_nb = %.4g, k_tb = %.4g N/m^3 -> DEM E_eq6 %.4f GPa (beam %.4f GPa)\n", kn, kt,
               1e-9 * r.E_eq6_Pa, 1e-9 * r.predicted_E_eq6_Pa);
   EXPECT_NEAR(r.E_eq6_Pa / 1.9363e9, 1.0, 0.03) << "DEM " << r.E_eq6_Pa * 1e-9 << " GPa";
