@@ -22,20 +22,30 @@ UnionMassProperties union_mass_properties(const std::vector<SphereShape>& sphere
   double m0 = 0;
   Vec3 m1 = Vec3::Zero();
   Mat3 m2 = Mat3::Zero();
-  std::vector<std::pair<double, double>> iv;
-  iv.reserve(spheres.size());
+  // Each sphere covers a contiguous run of columns in a row: the intervals are binned to the
+  // columns they may cover (then tested exactly), so a column sees only its 2-4 spheres, not all.
+  std::vector<std::vector<std::pair<double, double>>> row(ny);
   for (int i = 0; i < nx; ++i) {
     const double x = lo.x() + (i + 0.5) * h;
-    for (int j = 0; j < ny; ++j) {
-      const double y = lo.y() + (j + 0.5) * h;
-      iv.clear();
-      for (const auto& s : spheres) {
-        const double d2 = (x - s.centre.x()) * (x - s.centre.x()) + (y - s.centre.y()) * (y - s.centre.y());
+    for (auto& column : row) column.clear();
+    for (const auto& s : spheres) {
+      const double dx2 = (x - s.centre.x()) * (x - s.centre.x());
+      if (!(dx2 < s.radius * s.radius)) continue;
+      const double half = std::sqrt(s.radius * s.radius - dx2);
+      const int j0 = std::max(0, static_cast<int>(std::floor((s.centre.y() - half - lo.y()) / h - 0.5)) - 1);
+      const int j1 = std::min(ny - 1, static_cast<int>(std::ceil((s.centre.y() + half - lo.y()) / h - 0.5)) + 1);
+      for (int j = j0; j <= j1; ++j) {
+        const double y = lo.y() + (j + 0.5) * h;
+        const double d2 = dx2 + (y - s.centre.y()) * (y - s.centre.y());
         if (d2 < s.radius * s.radius) {
           const double hz = std::sqrt(s.radius * s.radius - d2);
-          iv.emplace_back(s.centre.z() - hz, s.centre.z() + hz);
+          row[j].emplace_back(s.centre.z() - hz, s.centre.z() + hz);
         }
       }
+    }
+    for (int j = 0; j < ny; ++j) {
+      const double y = lo.y() + (j + 0.5) * h;
+      std::vector<std::pair<double, double>>& iv = row[j];
       if (iv.empty()) continue;
       std::sort(iv.begin(), iv.end());
       double I0 = 0, I1 = 0, I2 = 0;  // int dz, int z dz, int z^2 dz over the union
@@ -78,7 +88,10 @@ UnionMassProperties union_mass_properties(const std::vector<SphereShape>& sphere
 }
 
 ClumpTemplate make_clump(const std::vector<SphereShape>& spheres, double density, int columns) {
-  const UnionMassProperties p = union_mass_properties(spheres, columns);
+  return make_clump(spheres, density, union_mass_properties(spheres, columns));
+}
+
+ClumpTemplate make_clump(const std::vector<SphereShape>& spheres, double density, const UnionMassProperties& p) {
   ClumpTemplate c;
   c.volume = p.volume;
   c.mass = density * p.volume;

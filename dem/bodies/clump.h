@@ -37,5 +37,7 @@ struct ClumpTemplate {
 };
 
 ClumpTemplate make_clump(const std::vector<SphereShape>& spheres, double density, int columns = 400);
+/// The same from the union's mass properties already integrated (`union_mass_properties`).
+ClumpTemplate make_clump(const std::vector<SphereShape>& spheres, double density, const UnionMassProperties& p);
 
 }  // namespace straw::dem

@@ -38,7 +38,7 @@ StrawLayout build_straw(const StrawModel& m, const BondParameters& bond, double 
   std::vector<int> sphere_unit;  // unit of each sphere added
   L.unit_bodies.resize(g.units);
   if (m.topology != Topology::fully_bonded) {
-    const ClumpTemplate clump = make_clump(shape, L.density_kg_per_m3, m.mass_integration_columns);
+    const ClumpTemplate clump = make_clump(shape, L.density_kg_per_m3, props);
     for (int k = 0; k < g.units; ++k) {
       const double xk = (k - 0.5 * (g.units - 1)) * g.height_m;
       RigidBody b;
