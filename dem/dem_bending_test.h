@@ -141,6 +141,12 @@ DemBendingCase with_topology(const DemBendingCase& c, const std::string& name);
 DemBendingCase with_bond_pairing(const DemBendingCase& c, const std::string& name);
 DemBendingCase with_table1_moduli(const DemBendingCase& c, const std::string& name);
 DemBendingCase with_straw_steel_hertz_radius(const DemBendingCase& c, double radius_m);
+/// [dem.unit] ring_rotation_deg: the rotation that puts one sphere of every ring on each support
+/// (`contacts` 1: a sphere at the bottom, and at the top when the ring count is a multiple of 4)
+/// or two spheres straddling it (2: half a pitch on).  Throws std::invalid_argument otherwise.
+double ring_rotation_for_contacts(int spheres_per_ring, int contacts);
+DemBendingCase with_ring_rotation(const DemBendingCase& c, double rotation_rad);
+double ring_rotation_rad(const DemBendingCase& c);
 /// [dem.solver] max_indenter_travel_mm (the safety stop when the centreline does not reach the
 /// stop deflection: very stiff bond networks on soft contacts need many mm of indenter travel).
 DemBendingCase with_max_indenter_travel(const DemBendingCase& c, double travel_m);

@@ -38,6 +38,9 @@ struct UnitGeometry {
   int layers = 2;
   int units = 54;
   double layer_twist_rad = 0;  // rotation of each successive layer about the axis
+  // Rotation of every ring about the axis (0: sphere j = 0 on +y); it sets how many spheres of a
+  // ring touch each support and the indenter (ring_rotation_for_contacts).
+  double ring_rotation_rad = 0;
   /// Sphere centres lie on the wall's mid radius.
   double ring_radius() const { return 0.25 * (outer_diameter_m + inner_diameter_m); }
 };

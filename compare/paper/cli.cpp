@@ -20,7 +20,7 @@ void register_commands(CLI::App& app, CLI::App& /*bench*/) {
       ->check(CLI::ExistingFile);
   c->add_option("--method", o->method, "DEM route: quasi_static (default: the explicit run's slow limit) | explicit")
       ->check(CLI::IsMember({"quasi_static", "explicit"}));
-  c->add_option("--only", o->only, "interpretations to run, topology/bond_pairing/table1_moduli/hertz_radius (default: all 16)");
+  c->add_option("--only", o->only, "interpretations to run, topology/bond_pairing/table1_moduli/hertz_radius/ring_contacts (default: all 32)");
   auto travel_mm = std::make_shared<double>(o->max_indenter_travel_m * 1e3);
   c->add_option("--max-indenter-travel-mm", *travel_mm, "safety stop of every run (default 30 mm: stiff networks on soft contacts)")
       ->check(CLI::PositiveNumber);

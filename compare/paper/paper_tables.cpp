@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -76,7 +77,7 @@ std::vector<PaperPoint> read_paper_points(const std::string& table4_csv, const s
 // Interpretations
 
 std::string Interpretation::name() const {
-  return topology + "/" + bond_pairing + "/" + table1_moduli + "/" + hertz_radius;
+  return topology + "/" + bond_pairing + "/" + table1_moduli + "/" + hertz_radius + "/" + ring_contacts;
 }
 
 Interpretation Interpretation::from_name(const std::string& name) {
@@ -87,15 +88,16 @@ Interpretation Interpretation::from_name(const std::string& name) {
     if (std::find(ok.begin(), ok.end(), v) == ok.end())
       throw std::invalid_argument("interpretation '" + name + "': unknown " + what + " '" + v + "'");
   };
-  if (parts.size() != 4)
+  if (parts.size() != 5)
     throw std::invalid_argument("interpretation '" + name +
-                                "': expected topology/bond_pairing/table1_moduli/hertz_radius, e.g. "
-                                "contact/potyondy_cundall/shear_modulus/sphere");
+                                "': expected topology/bond_pairing/table1_moduli/hertz_radius/ring_contacts, e.g. "
+                                "contact/potyondy_cundall/shear_modulus/sphere/one");
   check(parts[0], {"axis", "contact", "fully_bonded"}, "topology");
   check(parts[1], {"potyondy_cundall", "paper_literal"}, "bond pairing");
   check(parts[2], {"shear_modulus", "youngs_modulus"}, "reading of Table 1's moduli");
   check(parts[3], {"sphere", "unit"}, "Hertz radius");
-  return {parts[0], parts[1], parts[2], parts[3]};
+  check(parts[4], {"one", "two"}, "count of ring spheres on a support");
+  return {parts[0], parts[1], parts[2], parts[3], parts[4]};
 }
 
 Interpretation interpretation_of(const dem::DemBendingCase& c) {
@@ -105,6 +107,15 @@ Interpretation interpretation_of(const dem::DemBendingCase& c) {
   i.table1_moduli = dem::table1_moduli_name(c);
   const double r = dem::straw_steel_hertz_radius_m(c);
   i.hertz_radius = std::abs(r - dem::unit_outer_radius_m(c)) < 1e-12 ? "unit" : "sphere";
+  const double turn = dem::ring_rotation_rad(c), n = dem::spheres_per_ring(c);
+  const double pitch = 2.0 * std::numbers::pi / n;
+  auto same_ring = [&](double a) { return std::abs(std::remainder(turn - a, pitch)) < 1e-9; };
+  if (same_ring(dem::ring_rotation_for_contacts(static_cast<int>(n), 1)))
+    i.ring_contacts = "one";
+  else if (same_ring(dem::ring_rotation_for_contacts(static_cast<int>(n), 2)))
+    i.ring_contacts = "two";
+  else
+    i.ring_contacts = "turned_" + std::to_string(turn * 180.0 / std::numbers::pi) + "_deg";  // neither: named as set
   return i;
 }
 
@@ -113,7 +124,8 @@ std::vector<Interpretation> interpretations(const dem::DemBendingCase& c, bool f
   for (const char* t : {"contact", "axis"})
     for (const char* p : {"potyondy_cundall", "paper_literal"})
       for (const char* m : {"shear_modulus", "youngs_modulus"})
-        for (const char* h : {"sphere", "unit"}) v.push_back({t, p, m, h});
+        for (const char* h : {"sphere", "unit"})
+          for (const char* n : {"one", "two"}) v.push_back({t, p, m, h, n});
   if (fully_bonded) {
     Interpretation i = interpretation_of(c);
     i.topology = "fully_bonded";
@@ -128,6 +140,9 @@ dem::DemBendingCase apply(const dem::DemBendingCase& c, const Interpretation& i)
   v = dem::with_bond_pairing(v, i.bond_pairing);
   v = dem::with_table1_moduli(v, i.table1_moduli);
   v = dem::with_straw_steel_hertz_radius(v, i.hertz_radius == "unit" ? dem::unit_outer_radius_m(c) : 0.0);
+  if (i.ring_contacts != "one" && i.ring_contacts != "two")
+    throw std::invalid_argument("interpretation '" + i.name() + "': ring contacts must be one or two");
+  v = dem::with_ring_rotation(v, dem::ring_rotation_for_contacts(dem::spheres_per_ring(c), i.ring_contacts == "one" ? 1 : 2));
   return v;
 }
 
@@ -306,7 +321,9 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
                          {"bond_pairing", list[i].bond_pairing},
                          {"table1_moduli", list[i].table1_moduli},
                          {"hertz_radius", list[i].hertz_radius},
-                         {"hertz_radius_mm", dem::straw_steel_hertz_radius_m(cases[i]) * 1e3}};
+                         {"hertz_radius_mm", dem::straw_steel_hertz_radius_m(cases[i]) * 1e3},
+                         {"ring_contacts", list[i].ring_contacts},
+                         {"ring_rotation_deg", dem::ring_rotation_rad(cases[i]) * 180.0 / std::numbers::pi}};
     double wall = 0;
     for (std::size_t p = 0; p < n_points; ++p) {
       in["runs"].push_back(out[i * n_points + p]);
@@ -386,7 +403,7 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
   // Long table: one row per interpretation and point.
   std::ostringstream csv;
   csv.precision(8);
-  csv << "interpretation,topology,bond_pairing,table1_moduli,hertz_radius_mm,point,source,R_b_mm,k_nb_N_per_m3,"
+  csv << "interpretation,topology,bond_pairing,table1_moduli,hertz_radius_mm,ring_contacts,point,source,R_b_mm,k_nb_N_per_m3,"
          "k_tb_N_per_m3,paper_E_GPa";
   for (const auto& r : names) csv << ",E_" << r << "_GPa";
   for (const auto& r : names) csv << ",log_ratio_" << r;
@@ -397,7 +414,7 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
       const auto& run = in["runs"][k];
       csv << in["name"].get<std::string>() << "," << in["topology"].get<std::string>() << ","
           << in["bond_pairing"].get<std::string>() << "," << in["table1_moduli"].get<std::string>() << ","
-          << in["hertz_radius_mm"].get<double>() << "," << p["id"].get<std::string>() << ","
+          << in["hertz_radius_mm"].get<double>() << "," << in.at("ring_contacts").get<std::string>() << "," << p["id"].get<std::string>() << ","
           << p["source"].get<std::string>() << "," << p["R_b_mm"].get<double>() << ","
           << p["k_nb_N_per_m3"].get<double>() << "," << p["k_tb_N_per_m3"].get<double>() << ","
           << p["paper_E_GPa"].get<double>();

@@ -30,19 +30,23 @@ struct PaperPoint {
 std::vector<PaperPoint> read_paper_points(const std::string& table4_csv, const std::string& fig5_csv);
 
 /// A reading of what the paper does not state.  Hertz radius: "sphere" (the sphere's own 1 mm) or
-/// "unit" (the clump's reach, ring radius + sphere radius: dem::unit_outer_radius_m).
+/// "unit" (the clump's reach, ring radius + sphere radius: dem::unit_outer_radius_m).  Ring
+/// contacts: how many spheres of each ring touch each support and the indenter, "one" (a sphere
+/// at the bottom and the top) or "two" (a pair straddling them: the rings turned half a pitch),
+/// set by [dem.unit] ring_rotation_deg (dem::ring_rotation_for_contacts).
 struct Interpretation {
   std::string topology = "contact";             // axis | contact | fully_bonded
   std::string bond_pairing = "potyondy_cundall";  // potyondy_cundall | paper_literal
   std::string table1_moduli = "shear_modulus";  // shear_modulus | youngs_modulus
   std::string hertz_radius = "sphere";          // sphere | unit
-  std::string name() const;                     // "contact/potyondy_cundall/shear_modulus/sphere"
+  std::string ring_contacts = "one";            // one | two
+  std::string name() const;                     // "contact/potyondy_cundall/shear_modulus/sphere/one"
   static Interpretation from_name(const std::string& name);  // throws std::invalid_argument
 };
 /// The case's own interpretation (what its [dem] keys say).
 Interpretation interpretation_of(const dem::DemBendingCase& c);
 /// Every combination of axis/contact x both pairings x both readings of Table 1 x both Hertz radii
-/// (16); with `fully_bonded`, also the fully bonded wall with the case's pairing and moduli reading
+/// x one or two spheres per ring on the supports (32); with `fully_bonded`, also the fully bonded wall with the case's pairing and moduli reading
 /// (each sphere its own body: the Hertz radius is the sphere's).
 std::vector<Interpretation> interpretations(const dem::DemBendingCase& c, bool fully_bonded);
 /// The case under an interpretation (dem/io/case_variants.cpp).

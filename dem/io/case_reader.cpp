@@ -62,6 +62,7 @@ UnitGeometry read_unit(const Table& t) {
   g.layers = static_cast<int>(t.integer("layers", 1, 1000));
   g.units = static_cast<int>(t.integer("count", 3, 100000));
   g.layer_twist_rad = std::numbers::pi / 180.0 * t.number_or("layer_twist_deg", 0.0);
+  g.ring_rotation_rad = std::numbers::pi / 180.0 * t.number_or("ring_rotation_deg", 0.0);
   t.finish();
   return g;
 }

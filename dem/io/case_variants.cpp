@@ -2,6 +2,7 @@
 // case that shares nothing mutable with the original.
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -132,6 +133,23 @@ DemBendingCase with_straw_steel_hertz_radius(const DemBendingCase& c, double rad
   v.model->straw_steel.hertz_radius_m = radius_m;
   return v;
 }
+
+double ring_rotation_for_contacts(int spheres_per_ring, int contacts) {
+  if (spheres_per_ring < 1) throw std::invalid_argument("spheres per ring must be >= 1");
+  if (contacts != 1 && contacts != 2) throw std::invalid_argument("spheres per ring on a support: 1 or 2");
+  const double pitch = 2.0 * std::numbers::pi / spheres_per_ring;
+  const double bottom = std::fmod(1.5 * std::numbers::pi, pitch);  // a sphere at -z (the supports)
+  return contacts == 1 ? bottom : bottom + 0.5 * pitch;
+}
+
+DemBendingCase with_ring_rotation(const DemBendingCase& c, double rotation_rad) {
+  if (!std::isfinite(rotation_rad)) throw std::invalid_argument("ring rotation must be finite");
+  DemBendingCase v = with_own_settings(c);
+  v.model->unit.ring_rotation_rad = rotation_rad;
+  return v;
+}
+
+double ring_rotation_rad(const DemBendingCase& c) { return c.model->unit.ring_rotation_rad; }
 
 DemBendingCase with_max_indenter_travel(const DemBendingCase& c, double travel_m) {
   if (!(travel_m > 0)) throw std::invalid_argument("maximum indenter travel must be > 0");

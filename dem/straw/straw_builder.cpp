@@ -13,7 +13,7 @@ std::vector<SphereShape> unit_spheres(const UnitGeometry& g) {
   for (int l = 0; l < g.layers; ++l) {
     const double x = (l + 0.5) * g.height_m / g.layers - 0.5 * g.height_m;  // layer mid-planes
     for (int j = 0; j < g.spheres_per_ring; ++j) {
-      const double th = 2.0 * std::numbers::pi * j / g.spheres_per_ring + l * g.layer_twist_rad;
+      const double th = 2.0 * std::numbers::pi * j / g.spheres_per_ring + l * g.layer_twist_rad + g.ring_rotation_rad;
       out.push_back({Vec3(x, Rc * std::cos(th), Rc * std::sin(th)), r});
     }
   }

@@ -4,6 +4,10 @@
 // a clump's sphere, and the table writer on the fast axis straw.
 #include <gtest/gtest.h>
 
+#include <numbers>
+
+#include "dem/straw/straw_builder.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -66,14 +70,38 @@ TEST(PaperTables, SecantReadsTheForceAtTheEvaluationDeflection) {
   EXPECT_THROW(calibration::modulus_reading_from_name("indenter"), std::invalid_argument);
 }
 
+TEST(PaperTables, RingContactsPutOneOrTwoSpheresOnEachSupport) {
+  // Counted from the spheres themselves: the lowest spheres of a ring are the ones a flat support
+  // touches first, the highest the indenter's.
+  for (int n : {16, 12, 10, 7}) {
+    for (int contacts : {1, 2}) {
+      dem::UnitGeometry g;
+      g.spheres_per_ring = n;
+      g.layers = 1;
+      g.ring_rotation_rad = dem::ring_rotation_for_contacts(n, contacts);
+      const auto spheres = dem::unit_spheres(g);
+      double z_min = 1e9;
+      for (const auto& s : spheres) z_min = std::min(z_min, s.centre.z());
+      int lowest = 0;
+      for (const auto& s : spheres) lowest += s.centre.z() < z_min + 1e-12 ? 1 : 0;
+      EXPECT_EQ(lowest, contacts) << n << " spheres per ring";
+      if (contacts == 1) EXPECT_NEAR(z_min, -g.ring_radius(), 1e-15);
+      else EXPECT_NEAR(z_min, -g.ring_radius() * std::cos(std::numbers::pi / n), 1e-15);
+    }
+  }
+  EXPECT_THROW(dem::ring_rotation_for_contacts(16, 3), std::invalid_argument);
+}
+
 TEST(PaperTables, InterpretationNamesRoundTripAndBadNamesAreRefused) {
   const auto c = dem::load_dem_bending_case(STRAW_SOURCE_DIR "/cases/paper/bending.toml");
   const auto all = interpretations(c, true);
-  ASSERT_EQ(all.size(), 17u);
+  ASSERT_EQ(all.size(), 33u);
   for (const auto& i : all) EXPECT_EQ(Interpretation::from_name(i.name()).name(), i.name());
   EXPECT_EQ(all.back().topology, "fully_bonded");
-  EXPECT_THROW(Interpretation::from_name("contact/potyondy_cundall/shear_modulus"), std::invalid_argument);
-  EXPECT_THROW(Interpretation::from_name("ring/potyondy_cundall/shear_modulus/sphere"), std::invalid_argument);
+  EXPECT_THROW(Interpretation::from_name("contact/potyondy_cundall/shear_modulus/sphere"), std::invalid_argument);
+  EXPECT_THROW(Interpretation::from_name("ring/potyondy_cundall/shear_modulus/sphere/one"), std::invalid_argument);
+  EXPECT_THROW(Interpretation::from_name("contact/potyondy_cundall/shear_modulus/sphere/three"), std::invalid_argument);
+  EXPECT_EQ(interpretation_of(c).ring_contacts, "one");  // the paper case as written
   // apply() sets what the name says, and interpretation_of() reads it back.
   for (const auto& i : all) EXPECT_EQ(interpretation_of(apply(c, i)).name(), i.name());
 }
@@ -147,7 +175,7 @@ TEST(PaperTables, WritesTheTableForEveryPointAndReading) {
   o.table4_csv = STRAW_SOURCE_DIR "/cases/paper/table4.csv";
   o.fig5_csv = STRAW_SOURCE_DIR "/cases/paper/fig5_ends.csv";
   o.out_dir = out.string();
-  o.only = {"axis/potyondy_cundall/shear_modulus/sphere"};
+  o.only = {"axis/potyondy_cundall/shear_modulus/sphere/one"};
   o.progress = false;
   const nlohmann::json j = run_paper_tables(o);
   ASSERT_EQ(j["interpretations"].size(), 1u);
