@@ -4,10 +4,12 @@ add_library(straw_case
   src/case_file.cpp
   src/suggest.cpp
   src/progress.cpp
-  src/bending_test.cpp
+  src/bending.cpp
   src/results.cpp
   src/plot.cpp
   src/convergence.cpp)
+# Everything includes these headers by path from the top ("cases/src/case_file.h"); the bare names
+# are still found for compare/diagnosis until it moves (drop this line then).
 target_include_directories(straw_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(straw_case PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen)
 target_compile_options(straw_case PRIVATE ${STRAW_WARNINGS})

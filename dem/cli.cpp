@@ -1,14 +1,14 @@
 // `straw dem CASE.toml --out DIR`: one virtual three-point bending test.
 // `straw bench dem`: steps/s and bond updates/s of the clumped straw and the fully bonded wall.
-#include "cli.h"
+#include "dem/cli.h"
 
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <iostream>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 #include "dem/rig/three_point_bending.h"
 
 namespace straw::dem {

@@ -1,4 +1,4 @@
-#include "system.h"
+#include "dem/system.h"
 
 #include <algorithm>
 #include <cmath>

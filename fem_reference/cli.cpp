@@ -1,7 +1,7 @@
 // `straw fem`, `straw beam` and `straw bench fem`.  No deal.II in here: the FE model is reached
 // through fem_reference/tube_bending.h only.  Under `mpirun -np N straw fem ...` every rank runs the
 // command; rank 0 prints and writes the files.
-#include "cli.h"
+#include "fem_reference/cli.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,13 +10,13 @@
 #include <memory>
 #include <sstream>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 #include "fem_reference/beam/beam_theory.h"
 #include "fem_reference/beam/timoshenko_fe.h"
 #include "fem_reference/tube_bending.h"
 #include "fem_reference/tube_convergence.h"
-#include "plot.h"
-#include "results.h"
+#include "cases/src/plot.h"
+#include "cases/src/results.h"
 
 namespace straw::fem {
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 
 namespace straw {
 class Table;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "results.h"
+#include "cases/src/results.h"
 
 namespace straw::fem {
 

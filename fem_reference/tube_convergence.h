@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "convergence.h"  // cases/src
+#include "cases/src/convergence.h"
 #include "fem_reference/tube_bending.h"
-#include "results.h"
+#include "cases/src/results.h"
 
 namespace straw::fem {
 

@@ -1,4 +1,4 @@
-#include "case_file.h"
+#include "cases/src/case_file.h"
 
 #include <cmath>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "suggest.h"
+#include "cases/src/suggest.h"
 
 namespace straw {
 

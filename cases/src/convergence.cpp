@@ -1,4 +1,4 @@
-#include "convergence.h"
+#include "cases/src/convergence.h"
 
 #include <algorithm>
 #include <cmath>

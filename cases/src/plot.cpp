@@ -1,4 +1,4 @@
-#include "plot.h"
+#include "cases/src/plot.h"
 
 #include <array>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "results.h"
+#include "cases/src/results.h"
 
 namespace straw {
 

@@ -1,4 +1,4 @@
-#include "progress.h"
+#include "cases/src/progress.h"
 
 #include <algorithm>
 #include <cmath>

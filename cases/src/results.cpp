@@ -1,9 +1,9 @@
-#include "results.h"
+#include "cases/src/results.h"
 
 #include <cstdio>
 #include <ctime>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 
 #include <cstdio>
 #include <filesystem>

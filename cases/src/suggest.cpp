@@ -1,4 +1,4 @@
-#include "suggest.h"
+#include "cases/src/suggest.h"
 
 #include <algorithm>
 #include <cctype>

@@ -5,7 +5,7 @@ add_library(straw_calibration
   design_table.cpp
   design.cpp
   sweep.cpp
-  model.cpp
+  run_models.cpp
   dem_adapter.cpp
   modulus_reading.cpp
   solve.cpp

@@ -1,5 +1,5 @@
 // `straw anova`, `straw sensitivity`, `straw bbd`, `straw calibrate`, `straw bench calibrate`.
-#include "cli.h"
+#include "compare/calibration/cli.h"
 
 #include <chrono>
 #include <cstdlib>
@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <thread>
 
-#include "case_file.h"
-#include "design_table.h"
-#include "model.h"
-#include "pipeline.h"
-#include "response_surface.h"
-#include "results.h"
+#include "cases/src/case_file.h"
+#include "compare/calibration/design_table.h"
+#include "compare/calibration/run_models.h"
+#include "compare/calibration/pipeline.h"
+#include "compare/calibration/response_surface.h"
+#include "cases/src/results.h"
 
 #ifdef STRAW_CALIBRATION_MPI
 #include <mpi.h>

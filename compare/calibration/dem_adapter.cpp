@@ -1,18 +1,18 @@
 // The one file where the calibration layer meets the DEM engine, through the public contract of
-// dem/dem_bending_test.h only: load the case once, set the bond parameters of each run, run the
+// dem/bending_run.h only: load the case once, set the bond parameters of each run, run the
 // bending test, report E_eq6_Pa and the engine's summary.
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 
-#include "model.h"
+#include "compare/calibration/run_models.h"
 
-#include "case_file.h"
-#include "design.h"
-#include "modulus_reading.h"
+#include "cases/src/case_file.h"
+#include "compare/calibration/design.h"
+#include "compare/calibration/modulus_reading.h"
 
-#include "bending_test.h"
-#include "dem/dem_bending_test.h"
+#include "cases/src/bending.h"
+#include "dem/bending_run.h"
 
 namespace straw::calibration {
 

@@ -1,6 +1,6 @@
-#include "design.h"
+#include "compare/calibration/design.h"
 
-#include "modulus_reading.h"
+#include "compare/calibration/modulus_reading.h"
 
 #include <cmath>
 #include <cstdio>

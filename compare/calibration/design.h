@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "case_file.h"
-#include "response_surface.h"
+#include "cases/src/case_file.h"
+#include "compare/calibration/response_surface.h"
 
 namespace straw::calibration {
 

@@ -1,4 +1,4 @@
-#include "design_table.h"
+#include "compare/calibration/design_table.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 
 namespace straw::calibration {
 

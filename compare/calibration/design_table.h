@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "response_surface.h"
+#include "compare/calibration/response_surface.h"
 
 namespace straw::calibration {
 

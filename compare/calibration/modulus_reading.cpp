@@ -1,9 +1,9 @@
-#include "modulus_reading.h"
+#include "compare/calibration/modulus_reading.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 
 namespace straw::calibration {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/dem_bending_test.h"
+#include "dem/bending_run.h"
 
 namespace straw::calibration {
 

@@ -1,4 +1,4 @@
-#include "pipeline.h"
+#include "compare/calibration/pipeline.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
@@ -17,13 +17,13 @@
 #include <iostream>
 #include <sstream>
 
-#include "case_file.h"
-#include "design_table.h"
-#include "model.h"
-#include "plot.h"
-#include "response_surface.h"
-#include "results.h"
-#include "solve.h"
+#include "cases/src/case_file.h"
+#include "compare/calibration/design_table.h"
+#include "compare/calibration/run_models.h"
+#include "cases/src/plot.h"
+#include "compare/calibration/response_surface.h"
+#include "cases/src/results.h"
+#include "compare/calibration/solve.h"
 
 namespace straw::calibration {
 
@@ -59,7 +59,7 @@ double modulus_of(const nlohmann::json& result, const std::string& where) {
 }
 
 // Runs whose force-deflection line is not a clean quasi-static elastic response: the DEM's kinetic
-// energy ratio and the linearity of its fit (dem/dem_bending_test.h) say so.  Reported, never dropped.
+// energy ratio and the linearity of its fit (dem/bending_run.h) say so.  Reported, never dropped.
 nlohmann::json quality_warnings(const std::vector<DesignRun>& design, const std::vector<nlohmann::json>& results) {
   nlohmann::json w = nlohmann::json::array();
   for (std::size_t i = 0; i < design.size(); ++i) {

@@ -8,8 +8,8 @@
 #include <optional>
 #include <string>
 
-#include "design.h"
-#include "sweep.h"
+#include "compare/calibration/design.h"
+#include "compare/calibration/sweep.h"
 
 namespace straw::calibration {
 
@@ -33,10 +33,10 @@ struct CalibrateOptions {
   std::optional<double> target_GPa, target_sd_GPa;  // default: the case file's
   std::string bbd_dir;                              // default: OUT/bbd
   bool validate = true;
-  std::string route = "regression";  // regression (the paper's) | closed-form (the model's own, model.h)
+  std::string route = "regression";  // regression (the paper's) | closed-form (the model's own, run_models.h)
 };
 /// BBD (reused if stored), fit, solution surface (CSV + SVG), picked point, validation runs (the
-/// pick, the paper's point and the model's closed-form route if it has one: model.h), uncertainty;
+/// pick, the paper's point and the model's closed-form route if it has one: run_models.h), uncertainty;
 /// writes calibration.json and calibration.txt.
 nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c);
 

@@ -1,4 +1,4 @@
-#include "response_surface.h"
+#include "compare/calibration/response_surface.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 
 namespace straw::calibration {
 

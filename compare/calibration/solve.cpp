@@ -1,4 +1,4 @@
-#include "solve.h"
+#include "compare/calibration/solve.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_multimin.h>

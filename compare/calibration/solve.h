@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "response_surface.h"
+#include "compare/calibration/response_surface.h"
 
 namespace straw::calibration {
 

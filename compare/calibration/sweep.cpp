@@ -1,4 +1,4 @@
-#include "sweep.h"
+#include "compare/calibration/sweep.h"
 
 #include <unistd.h>
 
@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "results.h"
+#include "cases/src/results.h"
 
 namespace straw::calibration {
 

@@ -13,14 +13,14 @@
 #include <iostream>
 #include <map>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/calibration/cli.h"
 #include "compare/comparison/cli.h"
 #include "compare/diagnosis/cli.h"
 #include "compare/paper/cli.h"
 #include "dem/cli.h"
-#include "results.h"
-#include "suggest.h"
+#include "cases/src/results.h"
+#include "cases/src/suggest.h"
 #ifdef STRAW_HAVE_FEM
 #include "fem_reference/cli.h"
 #endif

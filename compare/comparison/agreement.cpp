@@ -1,4 +1,4 @@
-#include "agreement.h"
+#include "compare/comparison/agreement.h"
 
 #include <sstream>
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 
 namespace straw::comparison {
 

@@ -1,17 +1,17 @@
 // `straw compare`, `straw report`, `straw check` and `straw bench compare`.
-#include "cli.h"
+#include "compare/comparison/cli.h"
 
 #include <chrono>
 #include <cstdio>
 #include <set>
 #include <iostream>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/comparison/report.h"
 #ifdef STRAW_HAVE_FEM
 #include "compare/comparison/run_comparison.h"
 #endif
-#include "dem/dem_bending_test.h"
+#include "dem/bending_run.h"
 #ifdef STRAW_HAVE_FEM
 #include "fem_reference/tube_bending.h"
 #endif

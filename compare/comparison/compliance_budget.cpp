@@ -1,4 +1,4 @@
-#include "compliance_budget.h"
+#include "compare/comparison/compliance_budget.h"
 
 namespace straw::comparison {
 

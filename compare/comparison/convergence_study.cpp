@@ -1,11 +1,11 @@
-#include "convergence_study.h"
+#include "compare/comparison/convergence_study.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "bending_test.h"
-#include "convergence.h"  // cases/src
+#include "cases/src/bending.h"
+#include "cases/src/convergence.h"
 #include "fem_reference/tube_convergence.h"
 
 namespace straw::comparison {

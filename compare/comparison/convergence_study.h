@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/comparison/agreement.h"
 #include "compare/comparison/report.h"
-#include "dem/dem_bending_test.h"
+#include "dem/bending_run.h"
 #include "fem_reference/tube_bending.h"
 
 namespace straw::comparison {

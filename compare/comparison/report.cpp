@@ -1,4 +1,4 @@
-#include "report.h"
+#include "compare/comparison/report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "case_file.h"
-#include "plot.h"
-#include "results.h"
+#include "cases/src/case_file.h"
+#include "cases/src/plot.h"
+#include "cases/src/results.h"
 
 namespace straw::comparison {
 

@@ -1,21 +1,21 @@
-#include "run_comparison.h"
+#include "compare/comparison/run_comparison.h"
 
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <sstream>
 
-#include "bending_test.h"
-#include "case_file.h"
+#include "cases/src/bending.h"
+#include "cases/src/case_file.h"
 #include "compare/comparison/compliance_budget.h"
 #include "compare/comparison/report.h"
 #include "compare/comparison/convergence_study.h"
 #include "compare/comparison/span_study.h"
-#include "dem/dem_bending_test.h"
+#include "dem/bending_run.h"
 #include "fem_reference/beam/beam_theory.h"
 #include "fem_reference/tube_bending.h"
-#include "progress.h"
-#include "results.h"
+#include "cases/src/progress.h"
+#include "cases/src/results.h"
 
 namespace straw::comparison {
 

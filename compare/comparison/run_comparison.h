@@ -1,13 +1,13 @@
 // `straw compare`: the DEM straw, the FE tube and beam theory of one case, run side by side.
-// Talks to the models only through their public result types (dem/dem_bending_test.h,
+// Talks to the models only through their public result types (dem/bending_run.h,
 // fem_reference/tube_bending.h, fem_reference/beam/beam_theory.h), writes every result to files,
 // then builds comparison.json and report.html from them.
 #pragma once
 
 #include <string>
 
-#include "agreement.h"
-#include "case_file.h"
+#include "compare/comparison/agreement.h"
+#include "cases/src/case_file.h"
 
 namespace straw::comparison {
 

@@ -1,10 +1,10 @@
-#include "span_study.h"
+#include "compare/comparison/span_study.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 #include "fem_reference/beam/beam_theory.h"
 
 namespace straw::comparison {

@@ -10,7 +10,7 @@
 
 #include "compare/comparison/agreement.h"
 #include "compare/comparison/report.h"
-#include "dem/dem_bending_test.h"
+#include "dem/bending_run.h"
 #include "fem_reference/tube_bending.h"
 
 namespace straw::comparison {

@@ -1,9 +1,9 @@
-#include "cli.h"
+#include "compare/paper/cli.h"
 
 #include <cstdio>
 #include <memory>
 
-#include "paper_tables.h"
+#include "compare/paper/paper_tables.h"
 
 namespace straw::paper {
 

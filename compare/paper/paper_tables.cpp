@@ -1,4 +1,4 @@
-#include "paper_tables.h"
+#include "compare/paper/paper_tables.h"
 
 #include <algorithm>
 #include <atomic>
@@ -14,10 +14,10 @@
 #include <thread>
 #include <unistd.h>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/calibration/design_table.h"
-#include "plot.h"
-#include "results.h"
+#include "cases/src/plot.h"
+#include "cases/src/results.h"
 
 namespace straw::paper {
 

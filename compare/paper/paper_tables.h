@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "compare/calibration/modulus_reading.h"
-#include "dem/dem_bending_test.h"
+#include "dem/bending_run.h"
 
 namespace straw::paper {
 

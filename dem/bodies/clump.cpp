@@ -1,4 +1,4 @@
-#include "clump.h"
+#include "dem/bodies/clump.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "rigid_body.h"
+#include "dem/bodies/rigid_body.h"
 
 #include <cmath>
 

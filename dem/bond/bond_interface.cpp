@@ -1,4 +1,4 @@
-#include "bond_interface.h"
+#include "dem/bond/bond_interface.h"
 
 #include <map>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "parallel_bond.h"
+#include "dem/bond/parallel_bond.h"
 
 #include <algorithm>
 #include <cmath>

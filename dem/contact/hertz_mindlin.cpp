@@ -1,4 +1,4 @@
-#include "hertz_mindlin.h"
+#include "dem/contact/hertz_mindlin.h"
 
 #include <algorithm>
 #include <cmath>

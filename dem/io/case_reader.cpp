@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 
 namespace straw::dem {
 

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 
 namespace straw::dem {
 

@@ -1,4 +1,4 @@
-#include "linked_cells.h"
+#include "dem/neighbors/linked_cells.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "three_point_bending.h"
+#include "dem/rig/three_point_bending.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,9 +13,9 @@
 #include "dem/io/vtk.h"
 #include "dem/solver/quasi_static.h"
 #include "dem/solver/time_step.h"
-#include "case_file.h"
-#include "progress.h"
-#include "results.h"
+#include "cases/src/case_file.h"
+#include "cases/src/progress.h"
+#include "cases/src/results.h"
 
 namespace straw::dem {
 

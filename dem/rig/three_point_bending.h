@@ -10,8 +10,8 @@
 #include <string>
 #include <utility>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 #include "dem/straw/bond_beam_mapping.h"
 #include "dem/straw/straw_builder.h"
 #include "dem/solver/quasi_static.h"

@@ -1,4 +1,4 @@
-#include "quasi_static.h"
+#include "dem/solver/quasi_static.h"
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>

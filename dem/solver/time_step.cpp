@@ -1,4 +1,4 @@
-#include "time_step.h"
+#include "dem/solver/time_step.h"
 
 #include <algorithm>
 #include <cmath>

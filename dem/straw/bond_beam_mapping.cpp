@@ -1,11 +1,11 @@
-#include "bond_beam_mapping.h"
+#include "dem/straw/bond_beam_mapping.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "dem/model.h"
+#include "dem/straw_model.h"
 #include "dem/system.h"
 
 namespace straw::dem {

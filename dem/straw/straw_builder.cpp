@@ -1,4 +1,4 @@
-#include "straw_builder.h"
+#include "dem/straw/straw_builder.h"
 
 #include <algorithm>
 #include <cmath>

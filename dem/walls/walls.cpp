@@ -1,4 +1,4 @@
-#include "walls.h"
+#include "dem/walls/walls.h"
 
 #include <algorithm>
 #include <limits>

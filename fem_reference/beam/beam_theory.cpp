@@ -1,4 +1,4 @@
-#include "beam_theory.h"
+#include "fem_reference/beam/beam_theory.h"
 
 #include <cmath>
 #include <numbers>

@@ -1,7 +1,7 @@
 // 1D Timoshenko beam element (deal.II, one translation unit).  Energy:
 //   Pi = 1/2 int EI theta'^2 + 1/2 int kGA (w' - theta)^2 - int q w - F w(0)
 // (Timoshenko 1921; the shear strain gamma = w' - theta).
-#include "timoshenko_fe.h"
+#include "fem_reference/beam/timoshenko_fe.h"
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_handler.h>

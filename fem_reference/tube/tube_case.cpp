@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "fem_reference/tube_bending.h"
 
 namespace straw::fem {

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "sweep_test_model.h"
+#include "tests/calibration/sweep_test_model.h"
 
 int main(int argc, char** argv) {
   if (argc != 5) {

@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "compare/calibration/model.h"
-#include "dem/dem_bending_test.h"
+#include "compare/calibration/run_models.h"
+#include "dem/bending_run.h"
 
 using namespace straw::calibration;
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "compare/calibration/design_table.h"
-#include "compare/calibration/model.h"
+#include "compare/calibration/run_models.h"
 #include "compare/calibration/pipeline.h"
 #include "compare/calibration/solve.h"
 

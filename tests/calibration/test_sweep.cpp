@@ -10,7 +10,7 @@
 #include <set>
 #include <thread>
 
-#include "sweep_test_model.h"
+#include "tests/calibration/sweep_test_model.h"
 
 namespace fs = std::filesystem;
 using namespace straw::calibration;

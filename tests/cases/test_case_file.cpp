@@ -1,9 +1,9 @@
 // The case-file reader: every bad input is an error naming file, line and field.
 #include <gtest/gtest.h>
 
-#include "case_file.h"
-#include "progress.h"
-#include "suggest.h"
+#include "cases/src/case_file.h"
+#include "cases/src/progress.h"
+#include "cases/src/suggest.h"
 
 using straw::CaseFile;
 using straw::InputError;

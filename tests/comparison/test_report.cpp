@@ -6,11 +6,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/comparison/agreement.h"
 #include "compare/comparison/compliance_budget.h"
 #include "compare/comparison/report.h"
-#include "results.h"
+#include "cases/src/results.h"
 
 using namespace straw::comparison;
 

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <thread>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 #include "dem/rig/three_point_bending.h"
 
 using namespace straw;

@@ -12,8 +12,8 @@
 #include <random>
 #include <sstream>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 
 using namespace straw;
 using namespace straw::dem;

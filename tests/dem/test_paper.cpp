@@ -1,8 +1,8 @@
 // The paper's case (cases/paper/bending.toml) end to end, and the rate study of the axis topology.
 #include <gtest/gtest.h>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 
 using namespace straw::dem;
 

@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "dem/bond/bond_interface.h"
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 #include "dem/rig/three_point_bending.h"
 
 using namespace straw;

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/diagnosis/diagnose.h"
 
 using namespace straw::diagnosis;

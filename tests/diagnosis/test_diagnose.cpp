@@ -7,7 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/diagnosis/diagnose.h"
 #include "compare/diagnosis/synth.h"
 

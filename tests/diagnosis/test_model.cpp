@@ -6,7 +6,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 #include "compare/diagnosis/fit.h"
 #include "compare/diagnosis/model.h"
 #include "compare/diagnosis/synth.h"

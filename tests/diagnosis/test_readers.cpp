@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/diagnosis/recording.h"
 #include "compare/diagnosis/series.h"
 #include "compare/diagnosis/synth.h"

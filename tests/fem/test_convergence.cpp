@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "convergence.h"  // cases/src
+#include "cases/src/convergence.h"
 
 using namespace straw;
 

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "fem_reference/beam/beam_theory.h"
-#include "convergence.h"  // cases/src
+#include "cases/src/convergence.h"
 #include "fem_reference/tube_bending.h"
 
 using namespace straw;

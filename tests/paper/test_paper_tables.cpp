@@ -10,12 +10,12 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/calibration/modulus_reading.h"
 #include "compare/paper/paper_tables.h"
 #include "dem/contact/hertz_mindlin.h"
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 
 using namespace straw;
 using namespace straw::paper;

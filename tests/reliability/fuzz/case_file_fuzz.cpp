@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "bending_test.h"
-#include "case_file.h"
-#include "fuzz_targets.h"
+#include "cases/src/bending.h"
+#include "cases/src/case_file.h"
+#include "tests/reliability/fuzz/fuzz_targets.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

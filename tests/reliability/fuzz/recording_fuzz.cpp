@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/diagnosis/recording.h"
 #include "compare/diagnosis/series.h"
 

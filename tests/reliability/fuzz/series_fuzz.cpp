@@ -15,7 +15,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/diagnosis/series.h"
 
 namespace fs = std::filesystem;

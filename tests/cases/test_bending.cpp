@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 #include "fem_reference/beam/beam_theory.h"
 
 using namespace straw;
@@ -90,7 +90,7 @@ TEST(Readers, WallThickerThanRadius) {
   EXPECT_THROW(read_specimen(f->root()), InputError);
 }
 
-#include "plot.h"
+#include "cases/src/plot.h"
 TEST(Plot, GnuplotRendersAnSvgWithTheSeriesLabel) {
   Plot p;
   p.title = "force-deflection";
@@ -106,7 +106,7 @@ TEST(Plot, GnuplotRendersAnSvgWithTheSeriesLabel) {
 
 #include <cstdio>
 #include <fstream>
-#include "results.h"
+#include "cases/src/results.h"
 TEST(Results, CsvRoundTripAndErrorsNameLineAndColumn) {
   const std::string path = ::testing::TempDir() + "/t.csv";
   CsvTable t{{"deflection_mm", "force_N"}, {{0, 0}, {0.1, 0.25}}};

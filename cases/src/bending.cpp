@@ -1,4 +1,4 @@
-#include "bending_test.h"
+#include "cases/src/bending.h"
 
 #include <cmath>
 #include <gsl/gsl_fit.h>

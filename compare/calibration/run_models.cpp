@@ -1,4 +1,4 @@
-#include "model.h"
+#include "compare/calibration/run_models.h"
 
 #include <stdexcept>
 

@@ -1,5 +1,5 @@
 // The models a calibration sweep can drive, chosen by name:
-//   dem        the DEM three-point bending test (dem/dem_bending_test.h), through dem_adapter.cpp
+//   dem        the DEM three-point bending test (dem/bending_run.h), through dem_adapter.cpp
 //   synthetic  a closed-form stand-in with the qualitative trends of Fig. 5, for testing sweeps,
 //              fits and solving without the DEM.  It is NOT a model of the straw.
 // Parameters (SI): disk_radius_m, normal_stiffness_per_area_N_per_m3, shear_stiffness_per_area_N_per_m3.
@@ -11,8 +11,8 @@
 #include <optional>
 #include <string>
 
-#include "modulus_reading.h"
-#include "sweep.h"
+#include "compare/calibration/modulus_reading.h"
+#include "compare/calibration/sweep.h"
 
 namespace straw::calibration {
 

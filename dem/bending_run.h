@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "bending_test.h"  // cases/src (not this file: it is dem_bending_test.h): Specimen, Rig, Evaluation
-#include "case_file.h"
+#include "cases/src/bending.h"  // Specimen, Rig, Evaluation
+#include "cases/src/case_file.h"
 #include "dem/bond/bond_parameters.h"
 
 namespace straw::dem {
