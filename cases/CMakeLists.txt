@@ -5,12 +5,14 @@ add_library(straw_case
   src/suggest.cpp
   src/progress.cpp
   src/bending.cpp
+  src/format.cpp
+  src/parallel_for.cpp
   src/results.cpp
   src/plot.cpp
   src/convergence.cpp)
 # Everything includes these headers by path from the top ("cases/src/case_file.h"); the bare names
 # are still found for compare/diagnosis until it moves (drop this line then).
 target_include_directories(straw_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(straw_case PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen)
+target_link_libraries(straw_case PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen Threads::Threads)
 target_compile_options(straw_case PRIVATE ${STRAW_WARNINGS})
 set_target_properties(straw_case PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also linked into the FE module

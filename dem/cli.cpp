@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "dem/bending_run.h"
+#include "cases/src/format.h"
 #include "dem/straw_model.h"
 #include "dem/rig/three_point_bending.h"
 
@@ -43,11 +44,6 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
 }
 
 /// CPU time of this thread: the machine is shared, wall time would measure the neighbours too.
-std::string fmt_rate(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
 
 double thread_cpu_s() {
   timespec ts;
@@ -109,7 +105,7 @@ void bench(const std::string& path, long steps, bool full) {
       // (what it replaces: bonds x steps), the rest bond by bond.
       std::printf("  %-13s %-10s %7ld %10ld %11.4g %14.4g %16s %10.3g\n", to_string(t).c_str(), evaluation, b.bonds,
                   b.interfaces, rate, b.bonds * rate,
-                  b.interfaces > 0 ? fmt_rate(b.interfaces * rate).c_str() : "-", b.dt);
+                  b.interfaces > 0 ? format_significant(b.interfaces * rate, 4).c_str() : "-", b.dt);
     }
   }
   std::printf("\ncomplete runs of the case as written (no output files):\n");

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cases/src/bending.h"
+#include "cases/src/format.h"
 #include "fem_reference/beam/beam_theory.h"
 #include "fem_reference/beam/timoshenko_fe.h"
 #include "fem_reference/tube_bending.h"
@@ -24,12 +25,6 @@ namespace {
 
 constexpr double g_m_per_s2 = 9.80665;
 
-std::string fmt(double v, int precision = 6) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 Plot convergence_plot(const TubeSequence& h, const TubeSequence& p) {
   Plot plot;
@@ -125,10 +120,10 @@ void run_beam(const std::string& case_path, const std::string& json_out) {
        1e3 * beam::euler_bernoulli_uniform_load_deflection(L, a, q, s, m)},
       {"self_weight_deflection_timoshenko_mm",
        1e3 * beam::timoshenko_uniform_load_deflection(L, a, q, s, m)}};
-  std::cout << "beam theory of " << case_path << " (span " << fmt(L * 1e3) << " mm, overhangs "
-            << fmt(a * 1e3) << " mm)\n";
+  std::cout << "beam theory of " << case_path << " (span " << format_significant(L * 1e3, 6) << " mm, overhangs "
+            << format_significant(a * 1e3, 6) << " mm)\n";
   // Six significant digits, as every figure `straw` prints (the JSON file keeps full precision).
-  for (const auto& [key, v] : j.items()) std::cout << "  " << key << " = " << fmt(v.get<double>()) << "\n";
+  for (const auto& [key, v] : j.items()) std::cout << "  " << key << " = " << format_significant(v.get<double>(), 6) << "\n";
   if (!json_out.empty()) write_json(json_out, j);
 }
 
@@ -154,10 +149,10 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   report["gci_study"]["mpi_ranks"] = mpi_size();
   if (root)
     std::cout << "bench fem: paper tube h-sequence " << h.runs.front().dofs << " .. "
-              << h.runs.back().dofs << " dofs: slope_beam " << fmt(h.runs.back().slope_beam_N_per_m * 1e-3)
-              << " N/mm (GCI " << fmt(100 * h.beam.gci_fine, 3) << " %), slope_load "
-              << fmt(h.runs.back().slope_load_N_per_m * 1e-3) << " N/mm (GCI "
-              << fmt(100 * h.load.gci_fine, 3) << " %), " << fmt(t_gci, 3) << " s on "
+              << h.runs.back().dofs << " dofs: slope_beam " << format_significant(h.runs.back().slope_beam_N_per_m * 1e-3, 6)
+              << " N/mm (GCI " << format_significant(100 * h.beam.gci_fine, 3) << " %), slope_load "
+              << format_significant(h.runs.back().slope_load_N_per_m * 1e-3, 6) << " N/mm (GCI "
+              << format_significant(100 * h.load.gci_fine, 3) << " %), " << format_significant(t_gci, 3) << " s on "
               << mpi_size() << " rank(s)\n";
 
   // 1b. The same base mesh, p-sequence Q2, Q3, Q4 (h from N^-1/3): the cheap way to the GCI.
@@ -169,11 +164,11 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   report["gci_study_p"]["mpi_ranks"] = mpi_size();
   if (root)
     std::cout << "bench fem: paper tube p-sequence Q2-Q4, " << p.runs.front().dofs << " .. "
-              << p.runs.back().dofs << " dofs: slope_beam " << fmt(p.runs.back().slope_beam_N_per_m * 1e-3)
-              << " N/mm (GCI " << fmt(100 * p.beam.gci_fine, 3) << " %"
+              << p.runs.back().dofs << " dofs: slope_beam " << format_significant(p.runs.back().slope_beam_N_per_m * 1e-3, 6)
+              << " N/mm (GCI " << format_significant(100 * p.beam.gci_fine, 3) << " %"
               << (p.beam.oscillatory ? ", oscillatory" : "") << "), slope_load "
-              << fmt(p.runs.back().slope_load_N_per_m * 1e-3) << " N/mm (GCI "
-              << fmt(100 * p.load.gci_fine, 3) << " %), " << fmt(t_p, 3) << " s on " << mpi_size()
+              << format_significant(p.runs.back().slope_load_N_per_m * 1e-3, 6) << " N/mm (GCI "
+              << format_significant(100 * p.load.gci_fine, 3) << " %), " << format_significant(t_p, 3) << " s on " << mpi_size()
               << " rank(s)\n";
 
   // 2. Time and memory against unknowns, CG + ML AMG with the rigid-body modes.
@@ -197,10 +192,10 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
       t.rows.push_back({double(r.dofs), double(r.cells), r.wall_s, r.assemble_s, r.solve_s,
                         double(r.solver_iterations), r.memory_peak_MB, double(r.mpi_ranks)});
       if (root)
-        std::cout << "bench fem: " << r.dofs << " dofs: " << fmt(r.wall_s, 4) << " s (assemble "
-                  << fmt(r.assemble_s, 3) << " s, solve " << fmt(r.solve_s, 3) << " s, "
+        std::cout << "bench fem: " << r.dofs << " dofs: " << format_significant(r.wall_s, 4) << " s (assemble "
+                  << format_significant(r.assemble_s, 3) << " s, solve " << format_significant(r.solve_s, 3) << " s, "
                   << r.solver_iterations << " CG iterations), peak memory "
-                  << fmt(r.memory_peak_MB, 4) << " MB per rank" << std::endl;
+                  << format_significant(r.memory_peak_MB, 4) << " MB per rank" << std::endl;
     }
   report["scaling"] = nlohmann::json::array();
   for (const auto& row : t.rows) {

@@ -61,19 +61,11 @@ CsvTable read_csv(const std::string& path) {
   CsvTable t;
   std::string line;
   int line_no = 0;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::stringstream ss(l);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    if (!l.empty() && l.back() == ',') cells.emplace_back();
-    return cells;
-  };
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    auto cells = split(line);
+    auto cells = split_csv_line(line, CsvDialect::written);
     if (t.columns.empty()) {
       t.columns = cells;
       continue;
@@ -98,6 +90,34 @@ CsvTable read_csv(const std::string& path) {
   }
   if (t.columns.empty()) throw InputError(path, 0, "", "empty file: no header row");
   return t;
+}
+
+namespace {
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+}  // namespace
+
+std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect) {
+  const bool hand_written = dialect == CsvDialect::hand_written;
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (char c : line) {
+    if (hand_written && c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.push_back(hand_written ? trim(cur) : cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(hand_written ? trim(cur) : cur);
+  return out;
 }
 
 std::size_t column_index(const CsvTable& t, const std::string& name, const std::string& file) {

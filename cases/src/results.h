@@ -24,6 +24,13 @@ CsvTable read_csv(const std::string& path);
 /// Index of a named column; throws naming the file and the columns it has.
 std::size_t column_index(const CsvTable& table, const std::string& name, const std::string& file);
 
+/// How a CSV line is cut into fields.  `written`: files this program wrote (no quotes, no padding);
+/// `hand_written`: tables people type or export (a double quote starts and ends a quoted stretch in
+/// which commas do not separate; spaces, tabs and carriage returns around a field are dropped).
+enum class CsvDialect { written, hand_written };
+/// The fields of one line: always one more than its separating commas.
+std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect);
+
 /// Create a folder and its parents; throws with the path on failure.
 void make_directories(const std::string& path);
 

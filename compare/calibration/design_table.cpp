@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cases/src/case_file.h"
+#include "cases/src/results.h"
 
 namespace straw::calibration {
 
@@ -17,24 +18,6 @@ std::string trim(const std::string& s) {
   if (a == std::string::npos) return "";
   const auto b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      out.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(trim(cur));
-  return out;
 }
 
 bool is_id_column(const std::string& name) {
@@ -60,7 +43,7 @@ DesignTable parse_design_table(const std::string& text, const std::string& name,
     ++line_no;
     const std::string l = trim(line);
     if (l.empty() || l[0] == '#') continue;
-    auto fields = split(l);
+    auto fields = split_csv_line(l, CsvDialect::hand_written);
     if (header.empty()) {
       header = fields;
       header_line = line_no;

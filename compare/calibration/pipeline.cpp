@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cases/src/case_file.h"
+#include "cases/src/format.h"
 #include "compare/calibration/design_table.h"
 #include "compare/calibration/run_models.h"
 #include "cases/src/plot.h"
@@ -28,7 +29,6 @@
 namespace straw::calibration {
 
 namespace {
-
 
 CalibrationSettings load_settings(const std::string& case_path) {
   auto file = CaseFile::load(case_path);
@@ -91,16 +91,6 @@ DesignTable design_table(const std::vector<DesignRun>& design, const std::vector
   return t;
 }
 
-std::string fmt(double v, int d = 4) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", d, v);
-  return b;
-}
-std::string sci(double v, int d = 4) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*e", d, v);
-  return b;
-}
 
 
 // One-factor refinement with model runs (each stored as a sweep run, so a rerun reuses them).
@@ -346,9 +336,9 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
   nlohmann::json result = {{"route", "closed-form"}, {"description", route->description},
                            {"target_GPa", target}, {"parameters", p}, {"solve_s", solve_s}, {"model", o.model}};
   std::ostringstream txt;
-  txt << "Closed-form calibration to E = " << fmt(target) << " GPa, model " << o.model << ": disk radius "
-      << sci(p.value("disk_radius_m", 0.0), 4) << " m, k_nb " << sci(p.value("normal_stiffness_per_area_N_per_m3", 0.0), 4)
-      << ", k_tb " << sci(p.value("shear_stiffness_per_area_N_per_m3", 0.0), 4) << " N/m^3 (solved in " << fmt(solve_s)
+  txt << "Closed-form calibration to E = " << format_fixed(target, 4) << " GPa, model " << o.model << ": disk radius "
+      << format_scientific(p.value("disk_radius_m", 0.0), 4) << " m, k_nb " << format_scientific(p.value("normal_stiffness_per_area_N_per_m3", 0.0), 4)
+      << ", k_tb " << format_scientific(p.value("shear_stiffness_per_area_N_per_m3", 0.0), 4) << " N/m^3 (solved in " << format_fixed(solve_s, 4)
       << " s)\n";
   if (c.validate) {
     PipelineOptions vo = o;
@@ -357,7 +347,7 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
     const auto out = run_sweep({{"closed-form", p}}, model, sweep_options(vo, o.out_dir + "/validation", "validation"));
     const double E = modulus_of(out.results[0], "validation run closed-form");
     result["validation"] = {{"E_GPa", E}, {"relative_error_to_target", (E - target) / target}};
-    txt << "validation run: E = " << fmt(E) << " GPa (" << fmt(100 * (E - target) / target) << " % to the target)\n";
+    txt << "validation run: E = " << format_fixed(E, 4) << " GPa (" << format_fixed(100 * (E - target) / target, 4) << " % to the target)\n";
   }
   result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result["text"] = txt.str();
@@ -414,13 +404,13 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
   result["solution_surface"] = {{"csv", o.out_dir + "/solution_surface.csv"}, {"points", points},
                                 {"samples_per_axis", s.surface_samples}};
   if (points == 0)
-    throw std::runtime_error("the fitted surface does not reach " + fmt(target) +
+    throw std::runtime_error("the fitted surface does not reach " + format_fixed(target, 4) +
                              " GPa anywhere in the design box: no calibration is possible with this design");
 
   // Plot: the first factor needed for the target, against the second, one line per level of the third.
   if (k == 3) {
     Plot p;
-    p.title = "Solutions of E = " + fmt(target) + " GPa (fitted surface)";
+    p.title = "Solutions of E = " + format_fixed(target, 4) + " GPa (fitted surface)";
     p.x_label = s.factors[1].symbol + " (" + s.factors[1].unit + ")";
     p.y_label = s.factors[0].symbol + " (" + s.factors[0].unit + ")";
     // Linear axis: the design (and so the fitted surface) is linear in the coded factors.
@@ -551,38 +541,38 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
   write_json(o.out_dir + "/calibration.json", result);
 
   std::ostringstream txt;
-  txt << "Calibration to E = " << fmt(target) << " GPa (SD " << fmt(sd) << " GPa), model " << o.model << "\n";
-  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << fmt(fit.r_squared) << ", Adeq Precision "
+  txt << "Calibration to E = " << format_fixed(target, 4) << " GPa (SD " << format_fixed(sd, 4) << " GPa), model " << o.model << "\n";
+  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << format_fixed(fit.r_squared, 4) << ", Adeq Precision "
       << fit.adeq_precision.text(2) << "\n";
   txt << "solution surface: " << points << " sampled points -> " << o.out_dir << "/solution_surface.csv\n";
   txt << "picked (" << s.pick_rule << "):";
-  for (int f = 0; f < k; ++f) txt << " " << s.factors[f].symbol << " = " << sci(picked.actual(f), 4) << " " << s.factors[f].unit;
-  txt << ", predicted " << fmt(picked.predicted) << " GPa\n";
-  txt << "paper's point (2.11 mm, 9.48e9, 4.67e9): predicted " << fmt(result["paper_point"]["predicted_E_GPa"].get<double>())
+  for (int f = 0; f < k; ++f) txt << " " << s.factors[f].symbol << " = " << format_scientific(picked.actual(f), 4) << " " << s.factors[f].unit;
+  txt << ", predicted " << format_fixed(picked.predicted, 4) << " GPa\n";
+  txt << "paper's point (2.11 mm, 9.48e9, 4.67e9): predicted " << format_fixed(result["paper_point"]["predicted_E_GPa"].get<double>(), 4)
       << " GPa\n";
   if (result.contains("validation")) {
     for (const char* id : {"picked", "paper", "closed-form"})
       if (result["validation"].contains(id) && result["validation"][id].contains("E_GPa"))
-        txt << "validation run '" << id << "': E = " << fmt(result["validation"][id]["E_GPa"].get<double>())
-            << " GPa, relative error " << fmt(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
+        txt << "validation run '" << id << "': E = " << format_fixed(result["validation"][id]["E_GPa"].get<double>(), 4)
+            << " GPa, relative error " << format_fixed(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
             << " %\n";
     txt << "(paper: 1.8548 vs 1.9363 GPa, -4.21 %)\n";
     if (result.contains("refined")) {
       const auto& rf = result["refined"];
       txt << "refined with the model along " << rf["factor"].get<std::string>() << ": " << rf["status"].get<std::string>()
-          << ", " << rf["extra_model_runs"].get<int>() << " extra runs, E = " << fmt(rf["E_GPa"].get<double>())
-          << " GPa, relative error " << fmt(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
-      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it) txt << " " << it.key() << " = " << sci(it->get<double>(), 4);
+          << ", " << rf["extra_model_runs"].get<int>() << " extra runs, E = " << format_fixed(rf["E_GPa"].get<double>(), 4)
+          << " GPa, relative error " << format_fixed(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
+      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it) txt << " " << it.key() << " = " << format_scientific(it->get<double>(), 4);
       txt << "\n";
     }
   }
   for (const char* band : {"stem_sd", "mean_ci95"}) {
     const auto& b = result["uncertainty"][band];
-    txt << "E in [" << fmt(b["E_low_GPa"].get<double>()) << ", " << fmt(b["E_high_GPa"].get<double>()) << "] GPa ("
+    txt << "E in [" << format_fixed(b["E_low_GPa"].get<double>(), 4) << ", " << format_fixed(b["E_high_GPa"].get<double>(), 4) << "] GPa ("
         << band << "), one factor at a time:";
     if (b.contains("one_at_a_time"))
       for (auto it = b["one_at_a_time"].begin(); it != b["one_at_a_time"].end(); ++it)
-        txt << " " << it.key() << " [" << sci((*it)[0].get<double>(), 3) << ", " << sci((*it)[1].get<double>(), 3) << "]";
+        txt << " " << it.key() << " [" << format_scientific((*it)[0].get<double>(), 3) << ", " << format_scientific((*it)[1].get<double>(), 3) << "]";
     txt << "\n";
   }
   write_file_atomic(o.out_dir + "/calibration.txt", txt.str());

@@ -15,23 +15,9 @@
 #include <stdexcept>
 
 #include "cases/src/case_file.h"
+#include "cases/src/format.h"
 
 namespace straw::calibration {
-
-namespace {
-
-std::string fmt(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-std::string sci(double v, int digits = 5) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%+.*g", digits, v);
-  return b;
-}
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Transform
@@ -88,7 +74,7 @@ bool Transform::defined_at(double y) const {
 
 double Transform::apply(double y) const {
   if (!defined_at(y))
-    throw std::domain_error(describe("y") + " is not defined at y = " + fmt(y, 6));
+    throw std::domain_error(describe("y") + " is not defined at y = " + format_fixed(y, 6));
   const double w = y + shift;
   switch (kind) {
     case Kind::none: return w;
@@ -113,13 +99,13 @@ double Transform::inverse(double yt) const {
 
 std::string Transform::describe(const std::string& response) const {
   std::string arg = response;
-  if (shift != 0) arg += (shift > 0 ? " + " : " - ") + sci(std::fabs(shift), 6).substr(1);
+  if (shift != 0) arg += (shift > 0 ? " + " : " - ") + format_significant(std::fabs(shift), 6, Sign::always).substr(1);
   switch (kind) {
     case Kind::none: return shift == 0 ? response : "(" + arg + ")";
     case Kind::sqrt: return "sqrt(" + arg + ")";
     case Kind::ln: return "ln(" + arg + ")";
     case Kind::log10: return "log10(" + arg + ")";
-    case Kind::power: return "(" + arg + ")^" + sci(lambda, 6).substr(lambda >= 0 ? 1 : 0);
+    case Kind::power: return "(" + arg + ")^" + format_significant(lambda, 6, Sign::always).substr(lambda >= 0 ? 1 : 0);
   }
   return arg;
 }
@@ -130,7 +116,7 @@ std::string Transform::name() const {
     case Kind::sqrt: return "sqrt";
     case Kind::ln: return "log";
     case Kind::log10: return "log10";
-    case Kind::power: return "power:" + sci(lambda, 6).substr(lambda >= 0 ? 1 : 0);
+    case Kind::power: return "power:" + format_significant(lambda, 6, Sign::always).substr(lambda >= 0 ? 1 : 0);
   }
   return "none";
 }
@@ -172,7 +158,7 @@ nlohmann::json MaybeValue::to_json() const {
   return nlohmann::json{{"value", nullptr}, {"why_not", why_not}};
 }
 
-std::string MaybeValue::text(int decimals) const { return value ? fmt(*value, decimals) : "n/a"; }
+std::string MaybeValue::text(int decimals) const { return value ? format_fixed(*value, decimals) : "n/a"; }
 
 namespace {
 
@@ -235,7 +221,7 @@ void check_rank(const Eigen::MatrixXd& X, const std::vector<std::string>& labels
     bool any = false;
     for (std::size_t m = 0; m < kept.size(); ++m)
       if (std::fabs(a(m)) > 1e-8) {
-        msg << " " << (any ? (a(m) > 0 ? "+ " : "- ") : (a(m) > 0 ? "" : "-")) << fmt(std::fabs(a(m)), 4)
+        msg << " " << (any ? (a(m) > 0 ? "+ " : "- ") : (a(m) > 0 ? "" : "-")) << format_fixed(std::fabs(a(m)), 4)
             << " " << labels[kept[m]];
         any = true;
       }
@@ -251,7 +237,7 @@ std::vector<CodedFactor> coding_from_table(const DesignTable& t) {
   for (Eigen::Index c = 0; c < t.actual.cols(); ++c) {
     const double lo = t.actual.col(c).minCoeff(), hi = t.actual.col(c).maxCoeff();
     if (!(hi > lo))
-      throw DesignError("factor " + t.factor_names[c] + " has the same value (" + sci(lo) +
+      throw DesignError("factor " + t.factor_names[c] + " has the same value (" + format_significant(lo, 5, Sign::always) +
                         ") in every run of " + t.source + ": it cannot be coded and has no effect to estimate");
     f.push_back({t.factor_names[c], lo, hi});
   }
@@ -271,7 +257,7 @@ Eigen::VectorXd transformed(const DesignTable& t, const Transform& tr) {
     if (!tr.defined_at(t.response(i)))
       throw InputError(t.source, t.lines.empty() ? 0 : t.lines[i], t.response_name,
                        "run " + t.run_ids[i] + ": " + tr.describe(t.response_name) + " is not defined at " +
-                           t.response_name + " = " + fmt(t.response(i), 6) +
+                           t.response_name + " = " + format_fixed(t.response(i), 6) +
                            " (choose a larger --shift or another transform)");
     y(i) = tr.apply(t.response(i));
   }
@@ -492,7 +478,7 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
       worst = std::max(worst, fit.vif.back());
     }
     if (worst > 1e3)
-      fit.notes.push_back("nearly collinear terms: largest variance inflation factor " + fmt(worst, 1) +
+      fit.notes.push_back("nearly collinear terms: largest variance inflation factor " + format_fixed(worst, 1) +
                           " (coefficients are poorly determined)");
   }
 
@@ -561,12 +547,12 @@ std::string ResponseSurfaceFit::equation_coded() const {
   std::ostringstream s;
   const auto L = term_labels(terms, true);
   s << transform.describe(response_name) << " =";
-  for (int t = 0; t < p; ++t) s << " " << sci(coefficients_coded(t), 6) << (t ? " " + L[t] : "");
+  for (int t = 0; t < p; ++t) s << " " << format_significant(coefficients_coded(t), 6, Sign::always) << (t ? " " + L[t] : "");
   s << "\n  where";
   for (std::size_t i = 0; i < factors.size(); ++i)
     s << (i ? "," : "") << " " << static_cast<char>('A' + i) << " = coded " << factors[i].name << " (2 ("
-      << factors[i].name << " - " << sci(factors[i].centre(), 6).substr(factors[i].centre() >= 0 ? 1 : 0)
-      << ") / " << sci(factors[i].high - factors[i].low, 6).substr(1) << ")";
+      << factors[i].name << " - " << format_significant(factors[i].centre(), 6, Sign::always).substr(factors[i].centre() >= 0 ? 1 : 0)
+      << ") / " << format_significant(factors[i].high - factors[i].low, 6, Sign::always).substr(1) << ")";
   return s.str();
 }
 
@@ -574,7 +560,7 @@ std::string ResponseSurfaceFit::equation_actual() const {
   std::ostringstream s;
   s << transform.describe(response_name) << " =";
   for (int t = 0; t < p; ++t)
-    s << " " << sci(coefficients_actual[t], 6) << (t ? " " + terms.terms[t].label : "");
+    s << " " << format_significant(coefficients_actual[t], 6, Sign::always) << (t ? " " + terms.terms[t].label : "");
   return s.str();
 }
 
@@ -654,20 +640,20 @@ std::string ResponseSurfaceFit::report() const {
                   r.df, r.mean_square.text(4).c_str(), r.F.text(2).c_str(), r.p.text(4).c_str());
     s << line;
   }
-  s << "\nR^2 " << fmt(r_squared, 4) << "   adj R^2 " << adj_r_squared.text(4) << "   pred R^2 "
+  s << "\nR^2 " << format_fixed(r_squared, 4) << "   adj R^2 " << adj_r_squared.text(4) << "   pred R^2 "
     << pred_r_squared.text(4) << "   PRESS " << press.text(4) << "\nAdeq Precision " << adeq_precision.text(4)
-    << "   Std dev " << std_dev.text(4) << "   Mean " << fmt(mean, 4) << "   C.V. % " << cv_percent.text(2)
+    << "   Std dev " << std_dev.text(4) << "   Mean " << format_fixed(mean, 4) << "   C.V. % " << cv_percent.text(2)
     << "\n";
   if (std::isfinite(max_over_min))
-    s << "max/min of " << response_name << " = " << fmt(max_over_min, 2)
+    s << "max/min of " << response_name << " = " << format_fixed(max_over_min, 2)
       << (max_over_min > 10 ? " (> 10: a transform is worth considering, see Box-Cox)" : "") << "\n";
   s << "\nCoefficients (coded)           estimate       95% CI low      95% CI high    VIF\n";
   const auto L = term_labels(terms, true);
   for (int t = 0; t < p; ++t) {
     std::snprintf(line, sizeof line, "  %-26s %14.6g %16s %16s %6s\n", (L[t] + " " + (t ? terms.terms[t].label : "")).c_str(),
-                  coefficients_coded(t), ci_low[t].value ? sci(*ci_low[t].value, 6).c_str() : "n/a",
-                  ci_high[t].value ? sci(*ci_high[t].value, 6).c_str() : "n/a",
-                  t ? fmt(vif[t - 1], 2).c_str() : "");
+                  coefficients_coded(t), ci_low[t].value ? format_significant(*ci_low[t].value, 6, Sign::always).c_str() : "n/a",
+                  ci_high[t].value ? format_significant(*ci_high[t].value, 6, Sign::always).c_str() : "n/a",
+                  t ? format_fixed(vif[t - 1], 2).c_str() : "");
     s << line;
   }
   s << "\nFinal equation in coded factors:\n  " << equation_coded() << "\n";
@@ -815,7 +801,7 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
         pick = s;
     if (std::isnan(pick)) pick = std::round(best * 100) / 100;
     r.recommended_lambda = pick;
-    r.recommended = pick == 0 ? "log" : pick == 0.5 ? "sqrt" : "power:" + sci(pick, 4).substr(pick >= 0 ? 1 : 0);
+    r.recommended = pick == 0 ? "log" : pick == 0.5 ? "sqrt" : "power:" + format_significant(pick, 4, Sign::always).substr(pick >= 0 ? 1 : 0);
   }
   return r;
 }

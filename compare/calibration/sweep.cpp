@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cases/src/parallel_for.h"
 #include "cases/src/results.h"
 
 namespace straw::calibration {
@@ -130,41 +131,29 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
     if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(pending[k]);
 
   ProgressBar bar(o.progress && dist.rank == 0, o.label, dist.size == 1 ? unique : static_cast<int>(mine.size()) + reused);
-  std::atomic<std::size_t> next{0};
   std::atomic<int> done{reused}, executed{0};
-  std::atomic<bool> stop{false};
-  std::mutex error_mutex;
   std::string first_error;
   bar.update(done, reused);
 
-  auto worker = [&] {
-    while (!stop) {
-      const std::size_t k = next++;
-      if (k >= mine.size()) return;
-      const SweepRun& run = runs[mine[k]];
-      try {
-        const auto r0 = std::chrono::steady_clock::now();
-        nlohmann::json result = model(run.parameters);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-        nlohmann::json record = {{"id", run.id}, {"parameters", run.parameters}, {"result", std::move(result)},
-                                 {"timing", {{"wall_s", wall}}}};
-        write_json(run_file(o.dir, run.id), record);
-        ++executed;
-        bar.update(++done, reused);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = "run " + run.id + " (" + run.parameters.dump() + ") failed: " + e.what();
-        stop = true;
-      }
+  auto run_one = [&](std::size_t k) {
+    const SweepRun& run = runs[mine[k]];
+    try {
+      const auto r0 = std::chrono::steady_clock::now();
+      nlohmann::json result = model(run.parameters);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+      nlohmann::json record = {{"id", run.id}, {"parameters", run.parameters}, {"result", std::move(result)},
+                               {"timing", {{"wall_s", wall}}}};
+      write_json(run_file(o.dir, run.id), record);
+      ++executed;
+      bar.update(++done, reused);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("run " + run.id + " (" + run.parameters.dump() + ") failed: " + e.what());
     }
   };
-  const int threads = std::max(1, std::min<int>(o.jobs, static_cast<int>(mine.size())));
-  if (mine.size() <= 1 || threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+  try {
+    parallel_for(mine.size(), o.jobs, run_one);
+  } catch (const std::exception& e) {
+    first_error = e.what();
   }
   out.executed = executed;
   if (dist.barrier) dist.barrier();

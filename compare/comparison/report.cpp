@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cases/src/case_file.h"
+#include "cases/src/format.h"
 #include "cases/src/plot.h"
 #include "cases/src/results.h"
 
@@ -59,15 +60,12 @@ nlohmann::json read_json_file(const std::string& path) {
   }
 }
 
-std::string fmt(double v, int digits = 4) {
-  if (!std::isfinite(v)) return "&ndash;";
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
+/// A figure for an HTML cell: a dash where there is no finite value.
+std::string html_figure(double v, int digits = 4) {
+  return std::isfinite(v) ? format_significant(v, digits) : std::string("&ndash;");
 }
-std::string fmt(const nlohmann::json& v, int digits = 4) {
-  return v.is_number() ? fmt(v.get<double>(), digits) : std::string("&ndash;");
+std::string html_figure(const nlohmann::json& v, int digits = 4) {
+  return v.is_number() ? html_figure(v.get<double>(), digits) : std::string("&ndash;");
 }
 
 /// A cell that holds a figure (right-aligned; text is left-aligned).
@@ -85,7 +83,7 @@ bool numeric_cell(const std::string& c) {
 
 /// A JSON value as a cell: figures to 4 significant digits, text escaped.
 std::string cell(const nlohmann::json& v) {
-  if (v.is_number()) return fmt(v.get<double>());
+  if (v.is_number()) return html_figure(v.get<double>());
   if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
   if (v.is_string()) return html_escape(v.get<std::string>());
   if (v.is_null()) return "&ndash;";
@@ -113,7 +111,7 @@ std::string study_html(const Study& st) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& r : st.rows) {
     std::vector<std::string> cells;
-    for (double v : r) cells.push_back(fmt(v));
+    for (double v : r) cells.push_back(html_figure(v));
     rows.push_back(cells);
   }
   s << table_html(st.columns, rows);
@@ -188,7 +186,7 @@ void write_comparison_report(const std::string& dir) {
       const bool ok = q.at("pass").get<bool>();
       failed += ok ? 0 : 1;
       gated.push_back(name + " (" + (ok ? "<span class=pass>pass</span>" : "<span class=fail>FAIL</span>") +
-                      ", tolerance " + fmt(100 * q.at("tolerance").get<double>(), 3) + " % vs " +
+                      ", tolerance " + html_figure(100 * q.at("tolerance").get<double>(), 3) + " % vs " +
                       html_escape(q.at("reference").get<std::string>()) + ")");
     } else {
       reported.push_back(name);
@@ -212,7 +210,7 @@ void write_comparison_report(const std::string& dir) {
     const auto& pv = c.at("provenance");
     h << "; command <code>" << html_escape(pv.value("command", "")) << "</code>; commit <code>"
       << html_escape(pv.value("commit", "")) << "</code>; " << html_escape(pv.value("date_utc", ""));
-    if (pv.contains("wall_s") && pv.at("wall_s").is_number()) h << "; wall time " << fmt(pv.at("wall_s")) << " s";
+    if (pv.contains("wall_s") && pv.at("wall_s").is_number()) h << "; wall time " << html_figure(pv.at("wall_s")) << " s";
   }
   h << ".</p>\n";
 
@@ -220,11 +218,11 @@ void write_comparison_report(const std::string& dir) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& q : c.at("quantities")) {
     const bool gated = q.at("gated").get<bool>();
-    rows.push_back({"<b>" + html_escape(q.at("name")) + "</b>", fmt(q.at("dem")), fmt(q.at("fem")),
-                    fmt(q.at("beam")), html_escape(q.at("reference").get<std::string>()),
-                    q.at("rel_diff").is_number() ? fmt(100 * q.at("rel_diff").get<double>(), 3) + " %"
+    rows.push_back({"<b>" + html_escape(q.at("name")) + "</b>", html_figure(q.at("dem")), html_figure(q.at("fem")),
+                    html_figure(q.at("beam")), html_escape(q.at("reference").get<std::string>()),
+                    q.at("rel_diff").is_number() ? html_figure(100 * q.at("rel_diff").get<double>(), 3) + " %"
                                                  : "&ndash;",
-                    gated ? fmt(100 * q.at("tolerance").get<double>(), 3) + " %" : "not gated",
+                    gated ? html_figure(100 * q.at("tolerance").get<double>(), 3) + " %" : "not gated",
                     gated ? (q.at("pass").get<bool>() ? "<span class=pass>pass</span>"
                                                       : "<span class=fail>FAIL</span>")
                           : "",
@@ -238,13 +236,13 @@ void write_comparison_report(const std::string& dir) {
   if (c.contains("budgets")) {
     std::vector<std::vector<std::string>> b;
     for (const auto& m : c.at("budgets")) {
-      auto pct = [&](const char* k) { return fmt(100 * m.at(k).get<double>(), 3) + " %"; };
-      b.push_back({html_escape(m.at("model")), fmt(m.at("bending_mm_per_N")), pct("share_bending"),
-                   fmt(m.at("shear_mm_per_N")), pct("share_shear"),
-                   fmt(m.at("discreteness_mm_per_N")), fmt(m.at("unexplained_mm_per_N")),
-                   fmt(m.at("local_contact_mm_per_N")),
-                   pct("share_local_contact"), fmt(m.at("rig_mm_per_N")),
-                   fmt(m.at("centreline_mm_per_N")), fmt(m.at("indenter_mm_per_N"))});
+      auto pct = [&](const char* k) { return html_figure(100 * m.at(k).get<double>(), 3) + " %"; };
+      b.push_back({html_escape(m.at("model")), html_figure(m.at("bending_mm_per_N")), pct("share_bending"),
+                   html_figure(m.at("shear_mm_per_N")), pct("share_shear"),
+                   html_figure(m.at("discreteness_mm_per_N")), html_figure(m.at("unexplained_mm_per_N")),
+                   html_figure(m.at("local_contact_mm_per_N")),
+                   pct("share_local_contact"), html_figure(m.at("rig_mm_per_N")),
+                   html_figure(m.at("centreline_mm_per_N")), html_figure(m.at("indenter_mm_per_N"))});
     }
     h << "<h2>Compliance budget (mm/N; share of the indenter-measured total)</h2>\n"
       << table_html({"model", "bending", "%", "shear", "%", "discreteness", "unexplained", "local contact", "%",
@@ -292,7 +290,7 @@ void write_comparison_report(const std::string& dir) {
     if (c.contains("evaluation_deflection_mm") && c.at("evaluation_deflection_mm").is_number()) {
       const double d = c.at("evaluation_deflection_mm").get<double>();
       p.markers.push_back({0, d, true, "fit window"});
-      p.markers.push_back({d, d, false, "evaluation " + fmt(d) + " mm"});
+      p.markers.push_back({d, d, false, "evaluation " + html_figure(d) + " mm"});
     }
     p.key_outside = true;
     p.width_px = 900;

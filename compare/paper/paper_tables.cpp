@@ -15,6 +15,8 @@
 #include <unistd.h>
 
 #include "cases/src/case_file.h"
+#include "cases/src/format.h"
+#include "cases/src/parallel_for.h"
 #include "compare/calibration/design_table.h"
 #include "cases/src/plot.h"
 #include "cases/src/results.h"
@@ -260,29 +262,23 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
   }
   const Interpretation own = interpretation_of(base);
 
-  // Every (interpretation, point) is an independent DEM run: a work queue over --jobs threads;
-  // results are stored by index, so they do not depend on the number of threads.
+  // Every (interpretation, point) is an independent DEM run (cases/src/parallel_for.h): results are
+  // stored by index, so they do not depend on the number of threads.
   const std::size_t n_points = points.size(), n_jobs = list.size() * n_points;
   std::vector<dem::DemBendingCase> cases;
   for (const auto& i : list) cases.push_back(apply(base, i));
   std::vector<nlohmann::json> out(n_jobs);
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex io;
   const bool tty = o.progress && ::isatty(2);
-  auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < n_jobs;) {
-      out[k] = run_point(cases[k / n_points], points[k % n_points]);
-      const std::size_t d = ++done;
-      if (tty) {
-        std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "\rstraw paper-tables: %zu / %zu runs", d, n_jobs);
-      }
+  parallel_for(n_jobs, o.jobs, [&](std::size_t k) {
+    out[k] = run_point(cases[k / n_points], points[k % n_points]);
+    const std::size_t d = ++done;
+    if (tty) {
+      std::lock_guard<std::mutex> lock(io);
+      std::fprintf(stderr, "\rstraw paper-tables: %zu / %zu runs", d, n_jobs);
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::max(1, o.jobs); ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+  });
   if (tty) std::fprintf(stderr, "\n");
 
   nlohmann::json j;
@@ -327,17 +323,6 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
 
 namespace {
 
-std::string num(double v, int digits = 4) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-std::string fixed(double v, int decimals = 2) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%+.*f", decimals, v);
-  return b;
-}
-
 const nlohmann::json* find_interpretation(const nlohmann::json& j, const std::string& name) {
   for (const auto& in : j["interpretations"])
     if (in["name"] == name) return &in;
@@ -346,7 +331,7 @@ const nlohmann::json* find_interpretation(const nlohmann::json& j, const std::st
 
 Plot ours_vs_paper(const nlohmann::json& j, const nlohmann::json& in, const std::string& reading, double rms_value) {
   Plot p;
-  p.title = in["name"].get<std::string>() + ", " + reading + ": RMS log ratio " + num(rms_value, 3);
+  p.title = in["name"].get<std::string>() + ", " + reading + ": RMS log ratio " + format_significant(rms_value, 3);
   p.x_label = "paper's simulated E_b (GPa)";
   p.y_label = "ours, E_eq6 (GPa)";
   p.log_x = p.log_y = true;
@@ -453,14 +438,14 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
         "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < ranking.size(); ++i) {
     const auto& r = ranking[i];
-    md << "| " << i + 1 << " | " << r.interpretation << " | " << r.reading << " | " << num(r.rms_log_ratio, 3) << " | "
-       << fixed(r.mean_log_ratio) << " | " << num(r.max_abs_log_ratio, 3) << " | " << r.points
+    md << "| " << i + 1 << " | " << r.interpretation << " | " << r.reading << " | " << format_significant(r.rms_log_ratio, 3) << " | "
+       << format_fixed(r.mean_log_ratio, 2, Sign::always) << " | " << format_significant(r.max_abs_log_ratio, 3) << " | " << r.points
        << (r.failed ? " (" + std::to_string(r.failed) + " failed)" : std::string()) << " |\n";
   }
   auto point_table = [&](const std::string& interp, const std::string& title) {
     const nlohmann::json* in = find_interpretation(j, interp);
     if (!in) return;
-    md << "\n## " << title << ": `" << interp << "` (" << num(in->at("wall_s").get<double>(), 3)
+    md << "\n## " << title << ": `" << interp << "` (" << format_significant(in->at("wall_s").get<double>(), 3)
        << " s of runs)\n\n| point | R_b (mm) | k_nb (N/m^3) | k_tb (N/m^3) | paper (GPa) |";
     for (const auto& r : names) md << " " << r << " (GPa) |";
     for (const auto& r : names) md << " ln ratio " << r << " |";
@@ -470,13 +455,13 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
     for (std::size_t k = 0; k < j["points"].size(); ++k) {
       const auto& p = j["points"][k];
       const auto& run = in->at("runs")[k];
-      md << "| " << p["id"].get<std::string>() << " | " << num(p["R_b_mm"].get<double>()) << " | "
-         << num(p["k_nb_N_per_m3"].get<double>()) << " | " << num(p["k_tb_N_per_m3"].get<double>()) << " | "
-         << num(p["paper_E_GPa"].get<double>()) << " |";
+      md << "| " << p["id"].get<std::string>() << " | " << format_significant(p["R_b_mm"].get<double>(), 4) << " | "
+         << format_significant(p["k_nb_N_per_m3"].get<double>(), 4) << " | " << format_significant(p["k_tb_N_per_m3"].get<double>(), 4) << " | "
+         << format_significant(p["paper_E_GPa"].get<double>(), 4) << " |";
       for (const auto& r : names)
-        md << " " << (run.contains("E_GPa") && run["E_GPa"].contains(r) ? num(run["E_GPa"][r].get<double>()) : "-") << " |";
+        md << " " << (run.contains("E_GPa") && run["E_GPa"].contains(r) ? format_significant(run["E_GPa"][r].get<double>(), 4) : "-") << " |";
       for (const auto& r : names)
-        md << " " << (run.contains("log_ratio") && run["log_ratio"].contains(r) ? fixed(run["log_ratio"][r].get<double>()) : "-")
+        md << " " << (run.contains("log_ratio") && run["log_ratio"].contains(r) ? format_fixed(run["log_ratio"][r].get<double>(), 2, Sign::always) : "-")
            << " |";
       md << "\n";
     }

@@ -14,18 +14,13 @@
 #include "dem/solver/quasi_static.h"
 #include "dem/solver/time_step.h"
 #include "cases/src/case_file.h"
+#include "cases/src/format.h"
 #include "cases/src/progress.h"
 #include "cases/src/results.h"
 
 namespace straw::dem {
 
 namespace {
-std::string fmt(double v) {
-  std::ostringstream o;
-  o.precision(4);
-  o << v;
-  return o.str();
-}
 }  // namespace
 
 ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
@@ -36,8 +31,8 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   const double half_span = 0.5 * c.rig.span_m;
   if (layout_.length_m < c.rig.span_m + 2.0 * c.rig.support_contact_length_m - 1e-12)
     throw InputError(c.source, 0, "[dem.unit] count",
-                     "the model straw (" + fmt(layout_.length_m * 1e3) + " mm) is shorter than span + 2 x "
-                     "support contact length (" + fmt((c.rig.span_m + 2 * c.rig.support_contact_length_m) * 1e3) + " mm)");
+                     "the model straw (" + format_significant(layout_.length_m * 1e3, 4) + " mm) is shorter than span + 2 x "
+                     "support contact length (" + format_significant((c.rig.span_m + 2 * c.rig.support_contact_length_m) * 1e3, 4) + " mm)");
 
   System& s = system_;
   s.sphere_wall.emplace(m.straw, m.steel, m.straw_steel);
@@ -228,7 +223,7 @@ void ThreePointBending::check_blow_up(double work_in) const {
     o << "numerical blow-up at step " << system_.step_count << " (t = " << system_.time
       << " s): kinetic energy " << ke << " J exceeds the energy put in (" << budget
       << " J); time step dt = " << system_.dt << " s (bond-mode limit " << dt_bond_ << " s, "
-      << (dt_contact_ > 0 ? "contact limit " + fmt(dt_contact_) : "Rayleigh " + fmt(dt_rayleigh_))
+      << (dt_contact_ > 0 ? "contact limit " + format_significant(dt_contact_, 4) : "Rayleigh " + format_significant(dt_rayleigh_, 4))
       << " s): lower [dem.solver] dt_safety or time_step_s";
     throw NumericalError(o.str());  // exit code 3
   }
