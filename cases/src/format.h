@@ -13,6 +13,8 @@ std::string format_fixed(double v, int decimals, Sign sign = Sign::when_negative
 /// `digits` significant digits, fixed or exponent as shorter (printf "%.*g"; what an ostream
 /// with precision(digits) writes).
 std::string format_significant(double v, int digits, Sign sign = Sign::when_negative);
+/// Up to 6 significant digits with the exponent as source code writes it: 2.11, 9.48e9, 1e-5.
+std::string format_short(double v);
 /// One digit before the point, `decimals` after, and an exponent (printf "%.*e").
 std::string format_scientific(double v, int decimals);
 

@@ -1,6 +1,6 @@
 // The one file where the calibration layer meets the DEM engine, through the public contract of
 // dem/bending_run.h only: load the case once, set the bond parameters of each run, run the
-// bending test, report E_eq6_Pa and the engine's summary.
+// bending test, report E_eq6_Pa and the engine's result.
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -17,16 +17,6 @@
 namespace straw::calibration {
 
 namespace {
-void set_bond_parameters(dem::DemBendingCase& c, const nlohmann::json& p) {
-  if (p.contains("disk_radius_m")) c.bond.disk_radius_m = p["disk_radius_m"].get<double>();
-  if (p.contains("normal_stiffness_per_area_N_per_m3"))
-    c.bond.normal_stiffness_per_area_N_per_m3 = p["normal_stiffness_per_area_N_per_m3"].get<double>();
-  if (p.contains("shear_stiffness_per_area_N_per_m3"))
-    c.bond.shear_stiffness_per_area_N_per_m3 = p["shear_stiffness_per_area_N_per_m3"].get<double>();
-}
-}  // namespace
-
-namespace {
 // [calibration] modulus_reading of the case file (centreline_fit when it has no [calibration]).
 ModulusReading reading_of_case(const std::string& case_path) {
   auto file = CaseFile::load(case_path);
@@ -36,31 +26,37 @@ ModulusReading reading_of_case(const std::string& case_path) {
 }
 }  // namespace
 
-RunModel make_dem_model(const std::string& case_path) { return make_dem_model(case_path, reading_of_case(case_path)); }
+CalibrationModel dem_calibration_model(const std::string& case_path) {
+  return dem_calibration_model(case_path, reading_of_case(case_path));
+}
 
-RunModel make_dem_model(const std::string& case_path, ModulusReading reading) {
+CalibrationModel dem_calibration_model(const std::string& case_path, ModulusReading reading) {
   auto base = std::make_shared<const dem::DemBendingCase>(dem::load_dem_bending_case(case_path));
-  return [base, reading](const nlohmann::json& p) {
-    dem::DemBendingCase c = *base;  // the engine-defined parts are shared read-only
-    set_bond_parameters(c, p);
-    const ReadingRun run = run_for_readings(c, !reads_indenter(reading));
-    const dem::DemBendingResult& r = run.result;
-    const double E = modulus_Pa(run.run_case, r, reading, c.evaluation.deflection_m);
+  CalibrationModel m;
+  m.name = "dem";
+  m.case_bond = base->bond;
+  m.run = [base, reading](const dem::BondParameters& bond) {
+    dem::DemBendingCase c = *base;
+    c.bond = bond;
+    ReadingRun run = run_for_readings(c, !reads_indenter(reading));
+    const double E = modulus_Pa(run.run_case, run.result, reading, c.evaluation.deflection_m);
     if (!std::isfinite(E) || E <= 0)
       throw std::runtime_error("the DEM run gave a non-physical modulus (" + to_string(reading) +
                                ") = " + std::to_string(E) + " Pa");
-    nlohmann::json summary = r.to_json();
-    // Timing is not a result: keep the stored results identical whatever the machine load.
-    for (const char* k : {"wall_s", "wall_time_s"}) summary.erase(k);
-    nlohmann::json readings = nlohmann::json::object();
-    for (ModulusReading m : all_modulus_readings())
-      if (run.retried.empty() || reads_indenter(m))
-        readings[to_string(m) + "_GPa"] = modulus_Pa(run.run_case, r, m, c.evaluation.deflection_m) * 1e-9;
-    nlohmann::json out = {{"E_GPa", E * 1e-9}, {"modulus_reading", to_string(reading)}, {"E_by_reading", readings},
-                          {"model", "dem"}, {"dem", summary}};
-    if (!run.retried.empty()) out["retried_to_a_tenth_of_the_deflection"] = run.retried;
-    return out;
+    DemRunDetails d;
+    d.modulus_reading = to_string(reading);
+    for (ModulusReading mr : all_modulus_readings())
+      if (run.retried.empty() || reads_indenter(mr))
+        d.E_by_reading_GPa[to_string(mr) + "_GPa"] = modulus_Pa(run.run_case, run.result, mr, c.evaluation.deflection_m) * 1e-9;
+    d.retried = run.retried;
+    d.result = std::move(run.result);
+    BendingRunResult r;
+    r.model = "dem";
+    r.E_GPa = E * 1e-9;
+    r.dem = std::move(d);
+    return r;
   };
+  return m;
 }
 
 ClosedFormRoute dem_closed_form_route(const std::string& case_path) {
@@ -77,9 +73,10 @@ ClosedFormRoute dem_closed_form_route(const std::string& case_path) {
         "): the straw-steel contacts' travel at the target's force F_t = k_target S (indenter travel minus centreline "
         "deflection, a function of the force: Hertz) is read off one DEM run at the regression's pick, and the chain "
         "is solved for F_t / (S - contact travel).";
-  r.solve = [base, reading](double target_Pa, const nlohmann::json& start) {
+  r.case_bond = base->bond;
+  r.solve = [base, reading](double target_Pa, const dem::BondParameters& start) {
     dem::DemBendingCase c = *base;
-    set_bond_parameters(c, start);
+    c.bond = start;
     const dem::BeamRigidities beam = dem::bond_network_beam(c);
     const double L = c.rig.span_m;
     const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
@@ -102,10 +99,9 @@ ClosedFormRoute dem_closed_form_route(const std::string& case_path) {
     }
     const double predicted = modulus_eq6(beam.discrete_chain_slope_N_per_m(L, dem::unit_count(c)), L, I);
     const double scale = chain_target_Pa / predicted;
-    nlohmann::json p = start;
-    p["normal_stiffness_per_area_N_per_m3"] = scale * c.bond.normal_stiffness_per_area_N_per_m3;
-    p["shear_stiffness_per_area_N_per_m3"] = scale * c.bond.shear_stiffness_per_area_N_per_m3;
-    p["disk_radius_m"] = c.bond.disk_radius_m;
+    dem::BondParameters p = start;
+    p.normal_stiffness_per_area_N_per_m3 = scale * c.bond.normal_stiffness_per_area_N_per_m3;
+    p.shear_stiffness_per_area_N_per_m3 = scale * c.bond.shear_stiffness_per_area_N_per_m3;
     return p;
   };
   return r;

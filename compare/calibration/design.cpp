@@ -9,25 +9,57 @@
 
 namespace straw::calibration {
 
+const std::vector<BondFactor>& bond_factors() {
+  using B = dem::BondParameters;
+  static const std::vector<BondFactor> f = {
+      {"disk_radius_mm", "R_b", "mm", 1e-3, "disk_radius_m", &B::disk_radius_m},
+      {"normal_stiffness_per_area_N_per_m3", "k_nb", "N_per_m3", 1.0, "normal_stiffness_per_area_N_per_m3",
+       &B::normal_stiffness_per_area_N_per_m3},
+      {"shear_stiffness_per_area_N_per_m3", "k_tb", "N_per_m3", 1.0, "shear_stiffness_per_area_N_per_m3",
+       &B::shear_stiffness_per_area_N_per_m3},
+  };
+  return f;
+}
+
+dem::BondParameters bond_parameters_of_run(const nlohmann::json& parameters,
+                                           const std::optional<dem::BondParameters>& defaults) {
+  dem::BondParameters b = defaults.value_or(dem::BondParameters{});
+  for (const BondFactor& f : bond_factors()) {
+    if (defaults) {
+      if (parameters.contains(f.si_key)) b.*f.field = parameters[f.si_key].get<double>();
+    } else {
+      if (!parameters.contains(f.si_key) || !parameters[f.si_key].is_number())
+        throw std::invalid_argument(std::string("model parameters: '") + f.si_key + "' is missing");
+      b.*f.field = parameters[f.si_key].get<double>();
+    }
+  }
+  return b;
+}
+
+nlohmann::json run_parameters_of(const dem::BondParameters& bond) {
+  nlohmann::json p = nlohmann::json::object();
+  for (const BondFactor& f : bond_factors()) p[f.si_key] = bond.*f.field;
+  return p;
+}
+
 const std::vector<std::string>& calibratable_parameters() {
-  static const std::vector<std::string> p = {"disk_radius_mm", "normal_stiffness_per_area_N_per_m3",
-                                             "shear_stiffness_per_area_N_per_m3"};
+  static const std::vector<std::string> p = [] {
+    std::vector<std::string> names;
+    for (const BondFactor& f : bond_factors()) names.push_back(f.parameter);
+    return names;
+  }();
   return p;
 }
 
 CalibrationFactor factor_for(const std::string& parameter) {
-  CalibrationFactor f;
-  f.parameter = parameter;
-  if (parameter == "disk_radius_mm") {
-    f.symbol = "R_b", f.unit = "mm", f.to_si = 1e-3, f.si_key = "disk_radius_m";
-  } else if (parameter == "normal_stiffness_per_area_N_per_m3") {
-    f.symbol = "k_nb", f.unit = "N_per_m3", f.si_key = "normal_stiffness_per_area_N_per_m3";
-  } else if (parameter == "shear_stiffness_per_area_N_per_m3") {
-    f.symbol = "k_tb", f.unit = "N_per_m3", f.si_key = "shear_stiffness_per_area_N_per_m3";
-  } else {
-    throw std::invalid_argument("unknown bond parameter '" + parameter + "'");
-  }
-  return f;
+  for (const BondFactor& b : bond_factors())
+    if (parameter == b.parameter) {
+      CalibrationFactor f;
+      f.parameter = parameter;
+      f.symbol = b.symbol, f.unit = b.unit, f.to_si = b.to_si, f.si_key = b.si_key;
+      return f;
+    }
+  throw std::invalid_argument("unknown bond parameter '" + parameter + "'");
 }
 
 CalibrationSettings read_calibration(const Table& root) {
@@ -66,6 +98,17 @@ CalibrationSettings read_calibration(const Table& root) {
     s.factors.push_back(cf);
   }
   if (s.factors.empty()) c.fail("factor", "at least one [[calibration.factor]] is needed");
+  if (const auto paper = c.optional_table("paper")) {
+    PaperCalibration pc;
+    for (const auto& f : s.factors) pc.actual.push_back(paper->number(f.parameter, positive));
+    for (const auto& name : calibratable_parameters())
+      if (paper->has(name)) paper->number(name, positive);  // the paper's value of a factor not varied here
+    pc.simulated_E_GPa = paper->number("simulated_E_GPa", positive);
+    paper->finish();
+    s.paper = pc;
+  } else if (s.pick_rule == "nearest-paper") {
+    c.fail("pick_rule", "'nearest-paper' needs the paper's point: add [calibration.paper]");
+  }
   if (c.has("refine_factor")) {
     const std::string r = c.string("refine_factor");
     s.refine_factor = -1;

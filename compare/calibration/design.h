@@ -3,13 +3,35 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cases/src/case_file.h"
 #include "compare/calibration/response_surface.h"
+#include "dem/bond/bond_parameters.h"
 
 namespace straw::calibration {
+
+/// A bond parameter calibration can vary: its case-file name (with the unit it is given in), its
+/// symbol, the key of its SI value in a run's parameters, and the field of the bond it sets.
+struct BondFactor {
+  const char* parameter;  // disk_radius_mm
+  const char* symbol;     // R_b
+  const char* unit;       // mm
+  double to_si;           // from `unit` to SI
+  const char* si_key;     // disk_radius_m
+  double dem::BondParameters::*field;
+};
+/// The one table of them (R_b, k_nb, k_tb: Table 3).
+const std::vector<BondFactor>& bond_factors();
+
+/// A run's bond parameters: `defaults` with those its SI keys name replaced; without defaults every
+/// factor of bond_factors() must be named (std::invalid_argument otherwise).
+dem::BondParameters bond_parameters_of_run(const nlohmann::json& parameters,
+                                           const std::optional<dem::BondParameters>& defaults);
+/// The run parameters (SI keys) of every factor of bond_factors().
+nlohmann::json run_parameters_of(const dem::BondParameters& bond);
 
 /// One calibrated bond parameter, in the unit its case-file key names.
 struct CalibrationFactor {
@@ -31,8 +53,16 @@ const std::vector<std::string>& calibratable_parameters();
 /// A factor for `parameter` (symbol, unit, SI key filled in); throws std::invalid_argument if unknown.
 CalibrationFactor factor_for(const std::string& parameter);
 
+/// `[calibration.paper]`: the paper's calibrated point (section 3.3, per factor in the factor's unit)
+/// and the modulus its own simulation gave there, reported next to ours.
+struct PaperCalibration {
+  std::vector<double> actual;  // per CalibrationSettings::factors
+  double simulated_E_GPa = 0;
+};
+
 struct CalibrationSettings {
   std::vector<CalibrationFactor> factors;
+  std::optional<PaperCalibration> paper;  // no paper point without [calibration.paper]
   int centre_points = 3;
   double target_GPa = 1.9363;     // section 3.1
   double target_sd_GPa = 0.7615;  // section 3.1, 21 stems

@@ -330,8 +330,7 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
   const std::optional<ClosedFormRoute> route = closed_form_route(o.model, o.case_path);
   if (!route) throw std::runtime_error("the " + o.model + " model has no closed-form route");
   const auto t0 = std::chrono::steady_clock::now();
-  const nlohmann::json start = nlohmann::json::object();  // the case's own [dem.bond]
-  const nlohmann::json p = route->solve(target * 1e9, start);
+  const nlohmann::json p = run_parameters_of(route->solve(target * 1e9, route->case_bond));
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json result = {{"route", "closed-form"}, {"description", route->description},
                            {"target_GPa", target}, {"parameters", p}, {"solve_s", solve_s}, {"model", o.model}};
@@ -355,6 +354,198 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
   write_json(o.out_dir + "/calibration_closed_form.json", result);
   return result;
 }
+
+namespace {
+
+/// The solution surface: the points of the design box where the fitted surface predicts the
+/// target, sampled in every chart (solve for each factor in turn), as CSV text.
+struct SolutionSurface {
+  std::string csv;
+  int points = 0;
+};
+SolutionSurface solution_surface(const ResponseSurfaceFit& fit, const CalibrationSettings& s, double target) {
+  const int k = static_cast<int>(s.factors.size());
+  std::ostringstream surf;
+  surf.precision(10);
+  surf << "# points of the design box where the fitted surface predicts " << target << " GPa\n";
+  surf << "solved_for,branch";
+  for (const auto& f : s.factors) surf << "," << f.column();
+  for (const auto& f : s.factors) surf << "," << f.symbol << "_coded";
+  surf << "\n";
+  int points = 0;
+  for (int f = 0; f < k; ++f)
+    for (const auto& p : sample_solution_surface(fit, target, s.surface_samples, f)) {
+      surf << s.factors[f].symbol << "," << p.branch;
+      for (int g = 0; g < k; ++g) surf << "," << s.factors[g].coding().actual(p.coded(g));
+      for (int g = 0; g < k; ++g) surf << "," << p.coded(g);
+      surf << "\n";
+      ++points;
+    }
+  return {surf.str(), points};
+}
+
+/// The first factor needed for the target, against the second, one line per level of the third
+/// (three factors).
+Plot solution_surface_plot(const ResponseSurfaceFit& fit, const CalibrationSettings& s, double target) {
+  Plot p;
+  p.title = "Solutions of E = " + format_fixed(target, 4) + " GPa (fitted surface)";
+  p.x_label = s.factors[1].symbol + " (" + s.factors[1].unit + ")";
+  p.y_label = s.factors[0].symbol + " (" + s.factors[0].unit + ")";
+  // Linear axis: the design (and so the fitted surface) is linear in the coded factors.
+  for (double c3 : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+    for (int branch = 0; branch < 2; ++branch) {
+      PlotSeries ser;
+      char lab[128];
+      std::snprintf(lab, sizeof lab, "%s = %.3g %s%s", s.factors[2].symbol.c_str(), s.factors[2].coding().actual(c3),
+                    s.factors[2].unit.c_str(), branch ? " (2nd root)" : "");
+      ser.label = lab;
+      bool any = false;
+      for (int i = 0; i < 201; ++i) {
+        Eigen::VectorXd x(3);
+        x << 0, -1 + 2.0 * i / 200, c3;
+        const auto r = roots_along(fit, x, 0, target);
+        ser.x.push_back(s.factors[1].coding().actual(x(1)));
+        if (static_cast<int>(r.size()) > branch) {
+          ser.y.push_back(s.factors[0].coding().actual(r[branch]));
+          any = true;
+        } else {
+          ser.y.push_back(std::nan(""));
+        }
+      }
+      if (any) p.series.push_back(ser);
+    }
+  }
+  return p;
+}
+
+nlohmann::json point_json(const PickedSolution& ps, const CalibrationSettings& s) {
+  const int k = static_cast<int>(s.factors.size());
+  nlohmann::json j = {{"rule", ps.rule}, {"predicted_E_GPa", ps.predicted}};
+  for (int f = 0; f < k; ++f) {
+    j["actual"][s.factors[f].column()] = ps.actual(f);
+    j["coded"][s.factors[f].symbol] = ps.coded(f);
+  }
+  if (ps.predicted_ci_low) j["predicted_E_ci95_GPa"] = {*ps.predicted_ci_low, *ps.predicted_ci_high};
+  return j;
+}
+
+/// Uncertainty: the stems' scatter (SD) and the uncertainty of the mean (95 % CI, t with n-1 df),
+/// propagated as (a) the picked rule applied to the band's edges, (b) the interval of each
+/// factor, the others held at the picked values, that keeps the prediction inside the band.
+nlohmann::json uncertainty(const ResponseSurfaceFit& fit, const CalibrationSettings& s, const PickedSolution& picked,
+                           const Eigen::VectorXd& paper, double target, double sd) {
+  const int k = static_cast<int>(s.factors.size());
+  const double sem = sd / std::sqrt(static_cast<double>(s.target_stems));
+  const double half95 = gsl_cdf_tdist_Pinv(0.975, std::max(1, s.target_stems - 1)) * sem;
+  nlohmann::json u;
+  u["stems"] = s.target_stems;
+  u["sd_GPa"] = sd;
+  u["mean_ci95_half_width_GPa"] = half95;
+  struct Band {
+    const char* name;
+    double lo, hi;
+  };
+  for (const Band b : {Band{"stem_sd", target - sd, target + sd}, Band{"mean_ci95", target - half95, target + half95}}) {
+    nlohmann::json bj = {{"E_low_GPa", b.lo}, {"E_high_GPa", b.hi}};
+    for (double e : {b.lo, b.hi}) {
+      if (!(e > 0) || !fit.transform.defined_at(e)) continue;
+      try {
+        const auto ps = pick_solution(fit, e, s.pick_rule, paper, s.surface_samples);
+        bj[e == b.lo ? "picked_at_low" : "picked_at_high"] = point_json(ps, s);
+      } catch (const std::exception& ex) {
+        bj[e == b.lo ? "picked_at_low" : "picked_at_high"] = {{"why_not", ex.what()}};
+      }
+    }
+    for (int f = 0; f < k; ++f) {
+      const auto iv = factor_interval(fit, picked.coded, f, b.lo, b.hi);
+      if (iv)
+        bj["one_at_a_time"][s.factors[f].column()] = {s.factors[f].coding().actual(iv->first),
+                                                      s.factors[f].coding().actual(iv->second)};
+    }
+    u[b.name] = bj;
+  }
+  return u;
+}
+
+/// Validation: model runs at the picked point, at the paper's point and at the closed-form route's.
+nlohmann::json validation_runs(const PipelineOptions& o, const CalibrationSettings& s, const PickedSolution& picked,
+                               const std::optional<ClosedFormRoute>& route, const RunModel& model, double target) {
+  const int k = static_cast<int>(s.factors.size());
+  const nlohmann::json picked_parameters =
+      run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k));
+  std::vector<SweepRun> runs = {{"picked", picked_parameters}};
+  if (s.paper) runs.push_back({"paper", run_parameters(s.factors, s.paper->actual)});
+  if (route) {
+    const dem::BondParameters start = bond_parameters_of_run(picked_parameters, route->case_bond);
+    runs.push_back({"closed-form", run_parameters_of(route->solve(target * 1e9, start))});
+  }
+  PipelineOptions vo = o;
+  vo.distribution = Distribution{};  // two runs: this rank does them
+  const auto out = run_sweep(runs, model, sweep_options(vo, o.out_dir + "/validation", "validation"));
+  nlohmann::json v;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const double E = modulus_of(out.results[i], "validation run " + runs[i].id);
+    v[runs[i].id] = {{"parameters", runs[i].parameters}, {"E_GPa", E},
+                     {"relative_error_to_target", (E - target) / target}};
+  }
+  if (s.paper) {
+    // The paper's own validation at its point, against its target (the case's target_GPa).
+    v["paper"]["paper_reported_E_GPa"] = s.paper->simulated_E_GPa;
+    v["paper"]["paper_reported_relative_error"] = (s.paper->simulated_E_GPa - s.target_GPa) / s.target_GPa;
+  }
+  return v;
+}
+
+/// calibration.txt: the result in words.
+std::string calibration_text(const nlohmann::json& result, const PipelineOptions& o, const CalibrationSettings& s,
+                             const ResponseSurfaceFit& fit, const PickedSolution& picked, double target, double sd,
+                             int points) {
+  const int k = static_cast<int>(s.factors.size());
+  std::ostringstream txt;
+  txt << "Calibration to E = " << format_fixed(target, 4) << " GPa (SD " << format_fixed(sd, 4) << " GPa), model " << o.model << "\n";
+  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << format_fixed(fit.r_squared, 4) << ", Adeq Precision "
+      << fit.adeq_precision.text(2) << "\n";
+  txt << "solution surface: " << points << " sampled points -> " << o.out_dir << "/solution_surface.csv\n";
+  txt << "picked (" << s.pick_rule << "):";
+  for (int f = 0; f < k; ++f) txt << " " << s.factors[f].symbol << " = " << format_scientific(picked.actual(f), 4) << " " << s.factors[f].unit;
+  txt << ", predicted " << format_fixed(picked.predicted, 4) << " GPa\n";
+  if (s.paper) {
+    txt << "paper's point (";
+    for (int f = 0; f < k; ++f)
+      txt << (f ? ", " : "") << format_short(s.paper->actual[f]) << (s.factors[f].unit == "mm" ? " mm" : "");
+    txt << "): predicted " << format_fixed(result["paper_point"]["predicted_E_GPa"].get<double>(), 4) << " GPa\n";
+  }
+  if (result.contains("validation")) {
+    for (const char* id : {"picked", "paper", "closed-form"})
+      if (result["validation"].contains(id) && result["validation"][id].contains("E_GPa"))
+        txt << "validation run '" << id << "': E = " << format_fixed(result["validation"][id]["E_GPa"].get<double>(), 4)
+            << " GPa, relative error " << format_fixed(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
+            << " %\n";
+    if (s.paper)
+      txt << "(paper: " << format_fixed(s.paper->simulated_E_GPa, 4) << " vs " << format_fixed(s.target_GPa, 4)
+          << " GPa, " << format_fixed(100 * (s.paper->simulated_E_GPa - s.target_GPa) / s.target_GPa, 2) << " %)\n";
+    if (result.contains("refined")) {
+      const auto& rf = result["refined"];
+      txt << "refined with the model along " << rf["factor"].get<std::string>() << ": " << rf["status"].get<std::string>()
+          << ", " << rf["extra_model_runs"].get<int>() << " extra runs, E = " << format_fixed(rf["E_GPa"].get<double>(), 4)
+          << " GPa, relative error " << format_fixed(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
+      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it) txt << " " << it.key() << " = " << format_scientific(it->get<double>(), 4);
+      txt << "\n";
+    }
+  }
+  for (const char* band : {"stem_sd", "mean_ci95"}) {
+    const auto& b = result["uncertainty"][band];
+    txt << "E in [" << format_fixed(b["E_low_GPa"].get<double>(), 4) << ", " << format_fixed(b["E_high_GPa"].get<double>(), 4) << "] GPa ("
+        << band << "), one factor at a time:";
+    if (b.contains("one_at_a_time"))
+      for (auto it = b["one_at_a_time"].begin(); it != b["one_at_a_time"].end(); ++it)
+        txt << " " << it.key() << " [" << format_scientific((*it)[0].get<double>(), 3) << ", " << format_scientific((*it)[1].get<double>(), 3) << "]";
+    txt << "\n";
+  }
+  return txt.str();
+}
+
+}  // namespace
 
 nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c) {
   if (c.route == "closed-form") return run_calibrate_closed_form(o, c);
@@ -384,153 +575,47 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
   result["transform"] = fit.transform.describe("E_GPa");
   result["equation_actual"] = fit.equation_actual();
   result["bbd_dir"] = bo.out_dir;
-  std::ostringstream surf;
-  surf.precision(10);
-  surf << "# points of the design box where the fitted surface predicts " << target << " GPa\n";
-  surf << "solved_for,branch";
-  for (const auto& f : s.factors) surf << "," << f.column();
-  for (const auto& f : s.factors) surf << "," << f.symbol << "_coded";
-  surf << "\n";
-  int points = 0;
-  for (int f = 0; f < k; ++f)
-    for (const auto& p : sample_solution_surface(fit, target, s.surface_samples, f)) {
-      surf << s.factors[f].symbol << "," << p.branch;
-      for (int g = 0; g < k; ++g) surf << "," << s.factors[g].coding().actual(p.coded(g));
-      for (int g = 0; g < k; ++g) surf << "," << p.coded(g);
-      surf << "\n";
-      ++points;
-    }
-  write_file_atomic(o.out_dir + "/solution_surface.csv", surf.str());
+  const SolutionSurface surface = solution_surface(fit, s, target);
+  const int points = surface.points;
+  write_file_atomic(o.out_dir + "/solution_surface.csv", surface.csv);
   result["solution_surface"] = {{"csv", o.out_dir + "/solution_surface.csv"}, {"points", points},
                                 {"samples_per_axis", s.surface_samples}};
   if (points == 0)
     throw std::runtime_error("the fitted surface does not reach " + format_fixed(target, 4) +
                              " GPa anywhere in the design box: no calibration is possible with this design");
 
-  // Plot: the first factor needed for the target, against the second, one line per level of the third.
   if (k == 3) {
-    Plot p;
-    p.title = "Solutions of E = " + format_fixed(target, 4) + " GPa (fitted surface)";
-    p.x_label = s.factors[1].symbol + " (" + s.factors[1].unit + ")";
-    p.y_label = s.factors[0].symbol + " (" + s.factors[0].unit + ")";
-    // Linear axis: the design (and so the fitted surface) is linear in the coded factors.
-    for (double c3 : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
-      for (int branch = 0; branch < 2; ++branch) {
-        PlotSeries ser;
-        char lab[128];
-        std::snprintf(lab, sizeof lab, "%s = %.3g %s%s", s.factors[2].symbol.c_str(), s.factors[2].coding().actual(c3),
-                      s.factors[2].unit.c_str(), branch ? " (2nd root)" : "");
-        ser.label = lab;
-        bool any = false;
-        for (int i = 0; i < 201; ++i) {
-          Eigen::VectorXd x(3);
-          x << 0, -1 + 2.0 * i / 200, c3;
-          const auto r = roots_along(fit, x, 0, target);
-          ser.x.push_back(s.factors[1].coding().actual(x(1)));
-          if (static_cast<int>(r.size()) > branch) {
-            ser.y.push_back(s.factors[0].coding().actual(r[branch]));
-            any = true;
-          } else {
-            ser.y.push_back(std::nan(""));
-          }
-        }
-        if (any) p.series.push_back(ser);
-      }
-    }
+    const Plot p = solution_surface_plot(fit, s, target);
     write_plot(o.out_dir + "/solution_surface.svg", p);
     write_plot(o.out_dir + "/solution_surface.png", p);
     result["solution_surface"]["svg"] = o.out_dir + "/solution_surface.svg";
   }
 
-  // Pick one point by the case file's rule; also the paper's point, for reference.
-  Eigen::VectorXd paper(k);
-  for (int f = 0; f < k; ++f) {
-    const auto& p = s.factors[f].parameter;
-    paper(f) = p == "disk_radius_mm" ? 2.11 : p == "normal_stiffness_per_area_N_per_m3" ? 9.48e9 : 4.67e9;
-  }
-  auto point_json = [&](const PickedSolution& ps) {
-    nlohmann::json j = {{"rule", ps.rule}, {"predicted_E_GPa", ps.predicted}};
-    for (int f = 0; f < k; ++f) {
-      j["actual"][s.factors[f].column()] = ps.actual(f);
-      j["coded"][s.factors[f].symbol] = ps.coded(f);
-    }
-    if (ps.predicted_ci_low) j["predicted_E_ci95_GPa"] = {*ps.predicted_ci_low, *ps.predicted_ci_high};
-    return j;
-  };
+  // Pick one point by the case file's rule; also the paper's point ([calibration.paper]), for reference.
+  Eigen::VectorXd paper;
+  if (s.paper) paper = Eigen::Map<const Eigen::VectorXd>(s.paper->actual.data(), k);
   const PickedSolution picked = pick_solution(fit, target, s.pick_rule, paper, s.surface_samples);
-  result["picked"] = point_json(picked);
+  result["picked"] = point_json(picked, s);
   result["pick_rule"] = s.pick_rule;
-  {
+  if (s.paper) {
     nlohmann::json pj;
     for (int f = 0; f < k; ++f) pj[s.factors[f].column()] = paper(f);
     pj["predicted_E_GPa"] = fit.predict_actual(paper);
-    pj["paper_simulated_E_GPa"] = 1.8548;
+    pj["paper_simulated_E_GPa"] = s.paper->simulated_E_GPa;
     result["paper_point"] = pj;
   }
 
-  // Uncertainty: the stems' scatter (SD) and the uncertainty of the mean (95 % CI, t with n-1 df),
-  // propagated as (a) the picked rule applied to the band's edges, (b) the interval of each
-  // factor, the others held at the picked values, that keeps the prediction inside the band.
-  {
-    const double sem = sd / std::sqrt(static_cast<double>(s.target_stems));
-    const double half95 = gsl_cdf_tdist_Pinv(0.975, std::max(1, s.target_stems - 1)) * sem;
-    nlohmann::json u;
-    u["stems"] = s.target_stems;
-    u["sd_GPa"] = sd;
-    u["mean_ci95_half_width_GPa"] = half95;
-    struct Band {
-      const char* name;
-      double lo, hi;
-    };
-    for (const Band b : {Band{"stem_sd", target - sd, target + sd}, Band{"mean_ci95", target - half95, target + half95}}) {
-      nlohmann::json bj = {{"E_low_GPa", b.lo}, {"E_high_GPa", b.hi}};
-      for (double e : {b.lo, b.hi}) {
-        if (!(e > 0) || !fit.transform.defined_at(e)) continue;
-        try {
-          const auto ps = pick_solution(fit, e, s.pick_rule, paper, s.surface_samples);
-          bj[e == b.lo ? "picked_at_low" : "picked_at_high"] = point_json(ps);
-        } catch (const std::exception& ex) {
-          bj[e == b.lo ? "picked_at_low" : "picked_at_high"] = {{"why_not", ex.what()}};
-        }
-      }
-      for (int f = 0; f < k; ++f) {
-        const auto iv = factor_interval(fit, picked.coded, f, b.lo, b.hi);
-        if (iv)
-          bj["one_at_a_time"][s.factors[f].column()] = {s.factors[f].coding().actual(iv->first),
-                                                        s.factors[f].coding().actual(iv->second)};
-      }
-      u[b.name] = bj;
-    }
-    result["uncertainty"] = u;
-  }
+  result["uncertainty"] = uncertainty(fit, s, picked, paper, target, sd);
 
-  // Validation: model runs at the picked point, at the paper's point and at the closed-form route's.
   const std::optional<ClosedFormRoute> route = closed_form_route(o.model, o.case_path);
   if (c.validate) {
     const RunModel model = make_model(o.model, o.case_path);
-    std::vector<SweepRun> runs = {{"picked", run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k))},
-                                  {"paper", run_parameters(s.factors, std::vector<double>(paper.data(), paper.data() + k))}};
-    if (route) {
-      const nlohmann::json start = run_parameters(s.factors, std::vector<double>(picked.actual.data(), picked.actual.data() + k));
-      runs.push_back({"closed-form", route->solve(target * 1e9, start)});
-    }
-    PipelineOptions vo = o;
-    vo.distribution = Distribution{};  // two runs: this rank does them
-    const auto out = run_sweep(runs, model, sweep_options(vo, o.out_dir + "/validation", "validation"));
-    nlohmann::json v;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const double E = modulus_of(out.results[i], "validation run " + runs[i].id);
-      v[runs[i].id] = {{"parameters", runs[i].parameters}, {"E_GPa", E},
-                       {"relative_error_to_target", (E - target) / target}};
-    }
-    v["paper"]["paper_reported_E_GPa"] = 1.8548;
-    v["paper"]["paper_reported_relative_error"] = (1.8548 - 1.9363) / 1.9363;
-    result["validation"] = v;
-
+    result["validation"] = validation_runs(o, s, picked, route, model, target);
     // Beyond the paper: correct the regression's error with the model itself, adjusting one
     // factor (the others at the picked values) by GSL's Brent root finder on ln(E_model / target).
     if (s.refine_max_runs > 0)
-      result["refined"] = refine_with_model(o, s, fit, picked, v["picked"]["E_GPa"].get<double>(), target, model);
+      result["refined"] =
+          refine_with_model(o, s, fit, picked, result["validation"]["picked"]["E_GPa"].get<double>(), target, model);
   }
   result["closed_form_route"] =
       route ? nlohmann::json{{"status", c.validate ? "validated above as run 'closed-form'" : "not validated (--no-validate)"},
@@ -540,43 +625,9 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
   result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_json(o.out_dir + "/calibration.json", result);
 
-  std::ostringstream txt;
-  txt << "Calibration to E = " << format_fixed(target, 4) << " GPa (SD " << format_fixed(sd, 4) << " GPa), model " << o.model << "\n";
-  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << format_fixed(fit.r_squared, 4) << ", Adeq Precision "
-      << fit.adeq_precision.text(2) << "\n";
-  txt << "solution surface: " << points << " sampled points -> " << o.out_dir << "/solution_surface.csv\n";
-  txt << "picked (" << s.pick_rule << "):";
-  for (int f = 0; f < k; ++f) txt << " " << s.factors[f].symbol << " = " << format_scientific(picked.actual(f), 4) << " " << s.factors[f].unit;
-  txt << ", predicted " << format_fixed(picked.predicted, 4) << " GPa\n";
-  txt << "paper's point (2.11 mm, 9.48e9, 4.67e9): predicted " << format_fixed(result["paper_point"]["predicted_E_GPa"].get<double>(), 4)
-      << " GPa\n";
-  if (result.contains("validation")) {
-    for (const char* id : {"picked", "paper", "closed-form"})
-      if (result["validation"].contains(id) && result["validation"][id].contains("E_GPa"))
-        txt << "validation run '" << id << "': E = " << format_fixed(result["validation"][id]["E_GPa"].get<double>(), 4)
-            << " GPa, relative error " << format_fixed(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
-            << " %\n";
-    txt << "(paper: 1.8548 vs 1.9363 GPa, -4.21 %)\n";
-    if (result.contains("refined")) {
-      const auto& rf = result["refined"];
-      txt << "refined with the model along " << rf["factor"].get<std::string>() << ": " << rf["status"].get<std::string>()
-          << ", " << rf["extra_model_runs"].get<int>() << " extra runs, E = " << format_fixed(rf["E_GPa"].get<double>(), 4)
-          << " GPa, relative error " << format_fixed(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
-      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it) txt << " " << it.key() << " = " << format_scientific(it->get<double>(), 4);
-      txt << "\n";
-    }
-  }
-  for (const char* band : {"stem_sd", "mean_ci95"}) {
-    const auto& b = result["uncertainty"][band];
-    txt << "E in [" << format_fixed(b["E_low_GPa"].get<double>(), 4) << ", " << format_fixed(b["E_high_GPa"].get<double>(), 4) << "] GPa ("
-        << band << "), one factor at a time:";
-    if (b.contains("one_at_a_time"))
-      for (auto it = b["one_at_a_time"].begin(); it != b["one_at_a_time"].end(); ++it)
-        txt << " " << it.key() << " [" << format_scientific((*it)[0].get<double>(), 3) << ", " << format_scientific((*it)[1].get<double>(), 3) << "]";
-    txt << "\n";
-  }
-  write_file_atomic(o.out_dir + "/calibration.txt", txt.str());
-  result["text"] = txt.str();
+  const std::string text = calibration_text(result, o, s, fit, picked, target, sd, points);
+  write_file_atomic(o.out_dir + "/calibration.txt", text);
+  result["text"] = text;
   return result;
 }
 

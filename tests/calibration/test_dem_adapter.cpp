@@ -33,13 +33,14 @@ TEST(DemClosedFormRoute, HitsTheTargetInClosedFormAndTheDemFollows) {
   // at the supports, loading dynamics).  Axis straw of the calibration tests, target 1.9363 GPa.
   const std::string path = STRAW_SOURCE_DIR "/compare/calibration/cases/axis_chain.toml";
   const ClosedFormRoute route = dem_closed_form_route(path);
-  const nlohmann::json start = {{"disk_radius_m", 2.11e-3},
-                                {"normal_stiffness_per_area_N_per_m3", 9.48e9},
-                                {"shear_stiffness_per_area_N_per_m3", 4.67e9}};
-  const nlohmann::json p = route.solve(1.9363e9, start);
-  EXPECT_EQ(p["disk_radius_m"].get<double>(), 2.11e-3);
-  const double kn = p["normal_stiffness_per_area_N_per_m3"].get<double>();
-  const double kt = p["shear_stiffness_per_area_N_per_m3"].get<double>();
+  straw::dem::BondParameters start = route.case_bond;
+  start.disk_radius_m = 2.11e-3;
+  start.normal_stiffness_per_area_N_per_m3 = 9.48e9;
+  start.shear_stiffness_per_area_N_per_m3 = 4.67e9;
+  const straw::dem::BondParameters p = route.solve(1.9363e9, start);
+  EXPECT_EQ(p.disk_radius_m, 2.11e-3);
+  const double kn = p.normal_stiffness_per_area_N_per_m3;
+  const double kt = p.shear_stiffness_per_area_N_per_m3;
   EXPECT_NEAR(kt / kn, 4.67 / 9.48, 1e-12) << "the ratio of the start point is kept";
 
   auto c = straw::dem::load_dem_bending_case(path);
