@@ -5,7 +5,6 @@
 // functions; it must not rename or remove these.
 #pragma once
 
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -13,11 +12,9 @@
 #include "cases/src/bending.h"  // Specimen, Rig, Evaluation
 #include "cases/src/case_file.h"
 #include "dem/bond/bond_parameters.h"
+#include "dem/straw_model.h"  // StrawModel, SolverSettings
 
 namespace straw::dem {
-
-struct StrawModel;   // unit geometry, spheres, bond topology, materials (engine-defined)
-struct SolverSettings;  // time step, loading speed, damping, output (engine-defined)
 
 /// Everything one DEM bending run needs, read from a case file.
 struct DemBendingCase {
@@ -26,8 +23,8 @@ struct DemBendingCase {
   Rig rig;
   Evaluation evaluation;
   BondParameters bond;
-  std::shared_ptr<StrawModel> model;        // engine-defined details
-  std::shared_ptr<SolverSettings> solver;   // engine-defined details
+  StrawModel model;        // unit geometry, spheres, bond topology, materials (engine-defined)
+  SolverSettings solver;   // time step, loading speed, damping, output (engine-defined)
 };
 
 /// Read [specimen], [rig], [evaluation] and [dem] of a case file (errors: file, line, key).
@@ -40,56 +37,30 @@ struct RunOptions {
   int threads = 1;         // threads of the bond update (results are identical for any count)
 };
 
-/// What a run produced.  Curves are sampled at the recording interval.
-struct DemBendingResult {
+/// What the rig measured, read as the paper reads it (Eq. 6-7).  Curves are sampled at the
+/// recording interval.
+struct DemMeasurement {
   std::vector<double> time_s;
   std::vector<double> indenter_displacement_m;
   std::vector<double> centreline_deflection_m;
   std::vector<double> force_N;
+  double span_m = 0;
   double slope_N_per_m = 0;         // force vs evaluation deflection up to Evaluation::deflection_m
   double E_eq6_Pa = 0;              // Eq. 6 with the measured D, t (Eq. 7) and the rig span
   double r_squared = 0;             // linearity of that fit
-  std::vector<int> bonds_per_interface;
+  double slope_indenter_N_per_m = 0;  // force vs indenter displacement up to the same deflection
+  double E_eq6_indenter_Pa = 0;
+  double r_squared_indenter = 0;
   int broken_bonds = 0;
   int broken_bonds_in_evaluation = 0;    // broken up to Evaluation::deflection_m (the fit's range)
   int broken_bonds_at_first_break = 0;   // how many broke in the step of the first breakage
   double first_break_deflection_m = 0;   // centreline deflection when bonds first broke
   double first_break_force_N = 0;
-  double dt_s = 0;
-  long steps = 0;
-  double wall_s = 0;
-  double kinetic_energy_ratio = 0;  // max over the evaluated range of KE / bond strain energy
+  nlohmann::json to_json() const;
+};
 
-  // Added by the engine (not part of the original contract).
-  std::vector<double> kinetic_energy_J;  // at each recorded point
-  std::vector<double> bond_energy_J;
-  double span_m = 0;
-  double slope_indenter_N_per_m = 0;  // force vs indenter displacement up to the same deflection
-  double E_eq6_indenter_Pa = 0;
-  double r_squared_indenter = 0;
-  double loading_speed_m_per_s = 0;
-  double dt_rayleigh_s = 0;
-  double dt_bond_s = 0;               // 2 / fastest bond mode (power iteration)
-  double dt_contact_s = 0;            // clumps: stiffest contact vs the clump's mass and inertia (0: Rayleigh used)
-  double density_mass_factor = 1;     // [dem.solver] density_scaling: largest factor on a body's mass
-  double density_inertia_factor = 1;  // ... and on its rotational inertia
-  double omega_bond_translational_rad_per_s = 0;
-  double omega_bond_rotational_rad_per_s = 0;
-  double omega_bond_max_rad_per_s = 0;
-  double density_kg_per_m3 = 0;       // Eq. 8
-  double unit_volume_m3 = 0;
-  double unit_mass_kg = 0;
-  long bonds_total = 0;
-  std::string topology;
-  std::string bond_pairing;
-  std::string bond_evaluation;        // "per_bond" | "interface" ([dem.solver])
-  std::string method;                 // "explicit" | "quasi_static" ([dem.solver])
-  std::vector<int> newton_iterations; // quasi-static: per recorded point (increment)
-  long increments = 0;                // quasi-static: indenter increments
-  long newton_iterations_total = 0;
-  int newton_iterations_max = 0;      // in one increment
-  std::string stopped_early;          // quasi-static: why loading ended before the stop deflection
-  double held_load_max = 0;           // quasi-static: largest load on the held free motions (N; moments / radius)
+/// What the bond network predicts for the same rig, in closed form.
+struct DemPrediction {
   double predicted_EI_N_m2 = 0;       // bond network as a beam (straw/bond_beam_mapping.h)
   double predicted_slope_N_per_m = 0;
   double predicted_E_eq6_Pa = 0;
@@ -110,13 +81,57 @@ struct DemBendingResult {
   double chain_rig_supports_E_eq6_Pa = 0;
   double chain_rig_loads_E_eq6_Pa = 0;
   double first_bending_period_s = 0;  // T1 = (2/pi) L^2 sqrt(rho A / EI) of the predicted beam
+  nlohmann::json to_json() const;
+};
+
+/// How the run went: the straw built, the time step and its limits, the loading, the solver's work.
+struct DemDiagnostics {
+  std::vector<int> bonds_per_interface;
+  long bonds_total = 0;
+  std::string topology;
+  std::string bond_pairing;
+  std::string bond_evaluation;        // "per_bond" | "interface" ([dem.solver])
+  std::string method;                 // "explicit" | "quasi_static" ([dem.solver])
+  double density_kg_per_m3 = 0;       // Eq. 8
+  double unit_volume_m3 = 0;
+  double unit_mass_kg = 0;
+  double dt_s = 0;
+  double dt_rayleigh_s = 0;
+  double dt_bond_s = 0;               // 2 / fastest bond mode (power iteration)
+  double dt_contact_s = 0;            // clumps: stiffest contact vs the clump's mass and inertia (0: Rayleigh used)
+  double density_mass_factor = 1;     // [dem.solver] density_scaling: largest factor on a body's mass
+  double density_inertia_factor = 1;  // ... and on its rotational inertia
+  double omega_bond_translational_rad_per_s = 0;
+  double omega_bond_rotational_rad_per_s = 0;
+  double omega_bond_max_rad_per_s = 0;
+  double loading_speed_m_per_s = 0;
   double loading_time_s = 0;
-  nlohmann::json to_json() const;   // summary.json (keys name units)
+  long steps = 0;
+  double wall_s = 0;
+  double kinetic_energy_ratio = 0;  // max over the evaluated range of KE / bond strain energy
+  std::vector<double> kinetic_energy_J;  // at each recorded point
+  std::vector<double> bond_energy_J;
+  std::vector<int> newton_iterations; // quasi-static: per recorded point (increment)
+  long increments = 0;                // quasi-static: indenter increments
+  long newton_iterations_total = 0;
+  int newton_iterations_max = 0;      // in one increment
+  std::string stopped_early;          // quasi-static: why loading ended before the stop deflection
+  double held_load_max = 0;           // quasi-static: largest load on the held free motions (N; moments / radius)
+  nlohmann::json to_json() const;
+};
+
+/// What a run produced: the measurement, the prediction and the diagnostics it reports (their
+/// fields are read through the result directly: r.E_eq6_Pa, r.predicted_E_eq6_Pa, r.dt_s).
+struct DemBendingResult : DemMeasurement, DemPrediction, DemDiagnostics {
+  const DemMeasurement& measurement() const { return *this; }
+  const DemPrediction& prediction() const { return *this; }
+  const DemDiagnostics& diagnostics() const { return *this; }
+  nlohmann::json to_json() const;   // summary.json (keys name units): the three parts' keys in one object
 };
 
 DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions& options = {});
 
-/// Variants of a case for studies (dem/io/case_variants.cpp).  Each copies the engine settings.
+/// Variants of a case for studies (dem/io/case_variants.cpp): modified copies.
 DemBendingCase with_speed_scale(const DemBendingCase& c, double scale);      // loading (and ramp) rate
 DemBendingCase with_rig_speed(const DemBendingCase& c);                      // [rig] speed_mm_per_min
 /// [dem.solver] bond_evaluation: "per_bond" or "interface" (throws std::invalid_argument otherwise).

@@ -95,9 +95,7 @@ void bench(const std::string& path, long steps, bool full) {
               "bond upd/s", "interface upd/s", "dt_s");
   for (Topology t : {Topology::axis, Topology::contact, Topology::fully_bonded}) {
     DemBendingCase c = base;
-    auto m = std::make_shared<StrawModel>(*base.model);
-    m->topology = t;
-    c.model = m;
+    c.model.topology = t;
     for (const char* evaluation : {"per_bond", "interface"}) {
       const BenchLine b = bench_steps(with_bond_evaluation(c, evaluation), t == Topology::fully_bonded ? steps / 10 : steps);
       const double rate = b.steps / b.seconds;

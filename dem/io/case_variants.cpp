@@ -1,7 +1,6 @@
 // Variants of a case for studies (span, resolution, time step, loading rate): each returns a new
-// case that shares nothing mutable with the original.
+// case (a copy: a case holds its model and settings by value).
 #include <cmath>
-#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -10,19 +9,10 @@
 
 namespace straw::dem {
 
-namespace {
-DemBendingCase with_own_settings(const DemBendingCase& c) {
-  DemBendingCase v = c;
-  v.model = std::make_shared<StrawModel>(*c.model);
-  v.solver = std::make_shared<SolverSettings>(*c.solver);
-  return v;
-}
-}  // namespace
-
 DemBendingCase with_speed_scale(const DemBendingCase& c, double scale) {
   if (!(scale > 0)) throw std::invalid_argument("speed scale must be > 0");
-  DemBendingCase v = with_own_settings(c);
-  SolverSettings& s = *v.solver;
+  DemBendingCase v = c;
+  SolverSettings& s = v.solver;
   if (s.loading_periods) {
     s.loading_periods = *s.loading_periods / scale;
   } else {
@@ -34,53 +24,53 @@ DemBendingCase with_speed_scale(const DemBendingCase& c, double scale) {
 }
 
 DemBendingCase with_bond_evaluation(const DemBendingCase& c, const std::string& name) {
-  DemBendingCase v = with_own_settings(c);
-  v.solver->bond_evaluation = bond_evaluation_from_name(name);
+  DemBendingCase v = c;
+  v.solver.bond_evaluation = bond_evaluation_from_name(name);
   return v;
 }
 
 DemBendingCase with_method(const DemBendingCase& c, const std::string& name) {
-  DemBendingCase v = with_own_settings(c);
-  v.solver->method = solver_method_from_name(name);
+  DemBendingCase v = c;
+  v.solver.method = solver_method_from_name(name);
   return v;
 }
 
 DemBendingCase with_density_scaling(const DemBendingCase& c, double factor) {
   if (!(factor >= 1)) throw std::invalid_argument("density scaling factor must be >= 1");
-  DemBendingCase v = with_own_settings(c);
-  v.solver->density_scaling = factor;
+  DemBendingCase v = c;
+  v.solver.density_scaling = factor;
   return v;
 }
 
 DemBendingCase with_rig_speed(const DemBendingCase& c) {
-  DemBendingCase v = with_own_settings(c);
-  v.solver->loading_speed_m_per_s.reset();
-  v.solver->loading_periods.reset();
+  DemBendingCase v = c;
+  v.solver.loading_speed_m_per_s.reset();
+  v.solver.loading_periods.reset();
   return v;
 }
 
 DemBendingCase with_time_step_scale(const DemBendingCase& c, double scale) {
   if (!(scale > 0)) throw std::invalid_argument("time-step scale must be > 0");
-  DemBendingCase v = with_own_settings(c);
-  if (v.solver->time_step_s)
-    v.solver->time_step_s = *v.solver->time_step_s * scale;
+  DemBendingCase v = c;
+  if (v.solver.time_step_s)
+    v.solver.time_step_s = *v.solver.time_step_s * scale;
   else
-    v.solver->dt_safety *= scale;
+    v.solver.dt_safety *= scale;
   return v;
 }
 
 DemBendingCase with_units(const DemBendingCase& c, int units) {
   if (units < 4) throw std::invalid_argument("a straw needs at least 4 units");
-  DemBendingCase v = with_own_settings(c);
-  v.model->unit.units = units;
-  v.specimen.length_m = units * c.model->unit.height_m;
+  DemBendingCase v = c;
+  v.model.unit.units = units;
+  v.specimen.length_m = units * c.model.unit.height_m;
   v.rig.span_m = v.specimen.length_m - 2 * c.rig.support_contact_length_m;
   if (!(v.rig.span_m > 0)) throw std::invalid_argument("the supports cover the whole straw");
   // The first bending period grows as L^2: scale a fixed speed by (L_old / L_new)^2 so the loading
   // lasts as many periods as in the original case (measured on the mapped axis straw at L/D = 30:
   // at the unscaled 10 mm/s, ~4 T1, the slope is 2.7 % low from inertia).  Loading given in
   // periods already scales.
-  if (!v.solver->loading_periods) {
+  if (!v.solver.loading_periods) {
     const double r = c.rig.span_m / v.rig.span_m;
     v = with_speed_scale(v, r * r);
   }
@@ -94,65 +84,65 @@ DemBendingCase with_unit_height(const DemBendingCase& c, double height_m) {
     throw std::invalid_argument("unit height " + std::to_string(1e3 * height_m) +
                                 " mm does not divide the straw length " +
                                 std::to_string(1e3 * c.specimen.length_m) + " mm");
-  DemBendingCase v = with_own_settings(c);
-  v.model->unit.height_m = height_m;
-  v.model->unit.units = static_cast<int>(units);
+  DemBendingCase v = c;
+  v.model.unit.height_m = height_m;
+  v.model.unit.units = static_cast<int>(units);
   return v;
 }
 
 DemBendingCase with_spheres_per_ring(const DemBendingCase& c, int spheres) {
   if (spheres < 3) throw std::invalid_argument("a ring needs at least 3 spheres");
-  DemBendingCase v = with_own_settings(c);
-  v.model->unit.spheres_per_ring = spheres;
+  DemBendingCase v = c;
+  v.model.unit.spheres_per_ring = spheres;
   return v;
 }
 
 DemBendingCase with_topology(const DemBendingCase& c, const std::string& name) {
-  DemBendingCase v = with_own_settings(c);
-  v.model->topology = topology_from_name(name);
+  DemBendingCase v = c;
+  v.model.topology = topology_from_name(name);
   return v;
 }
 
 DemBendingCase with_bond_pairing(const DemBendingCase& c, const std::string& name) {
-  DemBendingCase v = with_own_settings(c);
-  v.model->pairing = bond_pairing_from_name(name);
+  DemBendingCase v = c;
+  v.model.pairing = bond_pairing_from_name(name);
   return v;
 }
 
 DemBendingCase with_table1_moduli(const DemBendingCase& c, const std::string& name) {
-  DemBendingCase v = with_own_settings(c);
-  v.model->table1_moduli = table1_moduli_from_name(name);
-  apply_table1_moduli(*v.model);
+  DemBendingCase v = c;
+  v.model.table1_moduli = table1_moduli_from_name(name);
+  apply_table1_moduli(v.model);
   return v;
 }
 
 DemBendingCase with_straw_steel_hertz_radius(const DemBendingCase& c, double radius_m) {
   if (!(radius_m >= 0)) throw std::invalid_argument("Hertz radius must be >= 0 (0: the sphere's own)");
-  DemBendingCase v = with_own_settings(c);
-  v.model->straw_steel.hertz_radius_m = radius_m;
+  DemBendingCase v = c;
+  v.model.straw_steel.hertz_radius_m = radius_m;
   return v;
 }
 
 DemBendingCase with_max_indenter_travel(const DemBendingCase& c, double travel_m) {
   if (!(travel_m > 0)) throw std::invalid_argument("maximum indenter travel must be > 0");
-  DemBendingCase v = with_own_settings(c);
-  v.solver->max_indenter_travel_m = travel_m;
+  DemBendingCase v = c;
+  v.solver.max_indenter_travel_m = travel_m;
   return v;
 }
 
-std::string topology_name(const DemBendingCase& c) { return to_string(c.model->topology); }
-std::string bond_pairing_name(const DemBendingCase& c) { return to_string(c.model->pairing); }
-std::string table1_moduli_name(const DemBendingCase& c) { return to_string(c.model->table1_moduli); }
+std::string topology_name(const DemBendingCase& c) { return to_string(c.model.topology); }
+std::string bond_pairing_name(const DemBendingCase& c) { return to_string(c.model.pairing); }
+std::string table1_moduli_name(const DemBendingCase& c) { return to_string(c.model.table1_moduli); }
 double straw_steel_hertz_radius_m(const DemBendingCase& c) {
-  return c.model->straw_steel.hertz_radius_m > 0 ? c.model->straw_steel.hertz_radius_m
-                                                 : 0.5 * c.model->unit.sphere_diameter_m;
+  return c.model.straw_steel.hertz_radius_m > 0 ? c.model.straw_steel.hertz_radius_m
+                                                 : 0.5 * c.model.unit.sphere_diameter_m;
 }
 double unit_outer_radius_m(const DemBendingCase& c) {
-  return c.model->unit.ring_radius() + 0.5 * c.model->unit.sphere_diameter_m;
+  return c.model.unit.ring_radius() + 0.5 * c.model.unit.sphere_diameter_m;
 }
 
-double unit_height_m(const DemBendingCase& c) { return c.model->unit.height_m; }
-int unit_count(const DemBendingCase& c) { return c.model->unit.units; }
-int spheres_per_ring(const DemBendingCase& c) { return c.model->unit.spheres_per_ring; }
+double unit_height_m(const DemBendingCase& c) { return c.model.unit.height_m; }
+int unit_count(const DemBendingCase& c) { return c.model.unit.units; }
+int spheres_per_ring(const DemBendingCase& c) { return c.model.unit.spheres_per_ring; }
 
 }  // namespace straw::dem

@@ -24,9 +24,8 @@ namespace {
 }  // namespace
 
 ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
-  if (!c.model || !c.solver) throw std::invalid_argument("DemBendingCase without model or solver settings");
-  const StrawModel& m = *c.model;
-  const SolverSettings& so = *c.solver;
+  const StrawModel& m = c.model;
+  const SolverSettings& so = c.solver;
   layout_ = build_straw(m, c.bond, c.specimen.mass_per_length_kg_per_m, system_);
   const double half_span = 0.5 * c.rig.span_m;
   if (layout_.length_m < c.rig.span_m + 2.0 * c.rig.support_contact_length_m - 1e-12)
@@ -253,7 +252,7 @@ void ThreePointBending::start_loading() {
       quasi_static_->accept_wall_positions();
       quasi_static_->equilibrate();
     } else {
-      const long n = static_cast<long>(std::ceil(case_.solver->settle_time_s / s.dt));
+      const long n = static_cast<long>(std::ceil(case_.solver.settle_time_s / s.dt));
       for (long i = 0; i < n; ++i) {
         s.step();
         if (i % 1000 == 0) check_blow_up(0.0);
@@ -282,11 +281,11 @@ void ThreePointBending::start_loading() {
 
 DemBendingResult ThreePointBending::result_header() const {
   const System& s = system_;
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   DemBendingResult r;
   r.span_m = case_.rig.span_m;
-  r.topology = to_string(case_.model->topology);
-  r.bond_pairing = to_string(case_.model->pairing);
+  r.topology = to_string(case_.model.topology);
+  r.bond_pairing = to_string(case_.model.pairing);
   r.bond_evaluation = to_string(so.bond_evaluation);
   r.method = to_string(so.method);
   r.density_kg_per_m3 = layout_.density_kg_per_m3;
@@ -362,7 +361,7 @@ void ThreePointBending::check_cascade(const DemBendingResult& r, const Breakage&
 }
 
 void ThreePointBending::check_travel(double indenter_displacement, double deflection) const {
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   if (indenter_displacement >= so.max_indenter_travel_m) {
     std::ostringstream o;
     o << case_.source << ": the indenter travelled " << indenter_displacement * 1e3 << " mm ([dem.solver] "
@@ -374,7 +373,7 @@ void ThreePointBending::check_travel(double indenter_displacement, double deflec
 
 void ThreePointBending::load_explicit(DemBendingResult& r, const RunOptions& opt, const Snapshot& snapshot) {
   System& s = system_;
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
   const double t_start = s.time;
   const double ramp_time = so.ramp_time_s ? *so.ramp_time_s : r.first_bending_period_s;
@@ -440,7 +439,7 @@ void ThreePointBending::load_explicit(DemBendingResult& r, const RunOptions& opt
 void ThreePointBending::load_quasi_static(DemBendingResult& r, const RunOptions& opt, const Snapshot& snapshot) {
   System& s = system_;
   QuasiStaticSolver& qs = *quasi_static_;
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
   const double increment = so.quasi_static_increment_m ? *so.quasi_static_increment_m : so.record_every_m;
   double ind_disp = 0;
@@ -615,7 +614,7 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   system_.threads = opt.threads;
   const auto t0 = std::chrono::steady_clock::now();
   System& s = system_;
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
   DemBendingResult r = result_header();
 
@@ -656,7 +655,7 @@ DemBendingResult run_dem_bending_test(const DemBendingCase& c, const RunOptions&
   return rig.run(options);
 }
 
-nlohmann::json DemBendingResult::to_json() const {
+nlohmann::json DemMeasurement::to_json() const {
   nlohmann::json j;
   j["slope_N_per_mm"] = slope_N_per_m * 1e-3;
   j["E_eq6_GPa"] = E_eq6_Pa * 1e-9;
@@ -665,14 +664,38 @@ nlohmann::json DemBendingResult::to_json() const {
   j["E_eq6_indenter_GPa"] = E_eq6_indenter_Pa * 1e-9;
   j["r_squared_indenter"] = r_squared_indenter;
   j["span_mm"] = span_m * 1e3;
-  j["bonds_per_interface"] = bonds_per_interface;
-  j["bonds_total"] = bonds_total;
   j["broken_bonds"] = broken_bonds;
   j["broken_bonds_in_evaluation"] = broken_bonds_in_evaluation;
   if (broken_bonds > 0) {
     j["first_break_deflection_mm"] = 1e3 * first_break_deflection_m;
     j["first_break_force_N"] = first_break_force_N;
   }
+  j["recorded_points"] = force_N.size();
+  return j;
+}
+
+nlohmann::json DemPrediction::to_json() const {
+  nlohmann::json j;
+  j["first_bending_period_s"] = first_bending_period_s;
+  j["predicted_EI_N_m2"] = predicted_EI_N_m2;
+  j["predicted_slope_N_per_mm"] = predicted_slope_N_per_m * 1e-3;
+  j["predicted_E_eq6_GPa"] = predicted_E_eq6_Pa * 1e-9;
+  if (predicted_chain_E_eq6_Pa > 0) {
+    j["predicted_chain_slope_N_per_mm"] = predicted_chain_slope_N_per_m * 1e-3;
+    j["predicted_chain_E_eq6_GPa"] = predicted_chain_E_eq6_Pa * 1e-9;
+    j["chain_point_loads_E_eq6_GPa"] = chain_point_loads_E_eq6_Pa * 1e-9;
+    j["chain_point_loads_rig_reading_E_eq6_GPa"] = chain_point_loads_rig_reading_E_eq6_Pa * 1e-9;
+    j["chain_support_positions_E_eq6_GPa"] = chain_support_positions_E_eq6_Pa * 1e-9;
+    j["chain_rig_supports_E_eq6_GPa"] = chain_rig_supports_E_eq6_Pa * 1e-9;
+    j["chain_rig_loads_E_eq6_GPa"] = chain_rig_loads_E_eq6_Pa * 1e-9;
+  }
+  return j;
+}
+
+nlohmann::json DemDiagnostics::to_json() const {
+  nlohmann::json j;
+  j["bonds_per_interface"] = bonds_per_interface;
+  j["bonds_total"] = bonds_total;
   j["topology"] = topology;
   j["bond_pairing"] = bond_pairing;
   j["bond_evaluation"] = bond_evaluation;
@@ -699,24 +722,17 @@ nlohmann::json DemBendingResult::to_json() const {
   j["kinetic_energy_ratio"] = kinetic_energy_ratio;
   j["loading_speed_mm_per_s"] = loading_speed_m_per_s * 1e3;
   j["loading_time_s"] = loading_time_s;
-  j["first_bending_period_s"] = first_bending_period_s;
   j["density_kg_per_m3"] = density_kg_per_m3;
   j["unit_volume_mm3"] = unit_volume_m3 * 1e9;
   j["unit_mass_kg"] = unit_mass_kg;
-  j["predicted_EI_N_m2"] = predicted_EI_N_m2;
-  j["predicted_slope_N_per_mm"] = predicted_slope_N_per_m * 1e-3;
-  j["predicted_E_eq6_GPa"] = predicted_E_eq6_Pa * 1e-9;
-  if (predicted_chain_E_eq6_Pa > 0) {
-    j["predicted_chain_slope_N_per_mm"] = predicted_chain_slope_N_per_m * 1e-3;
-    j["predicted_chain_E_eq6_GPa"] = predicted_chain_E_eq6_Pa * 1e-9;
-    j["chain_point_loads_E_eq6_GPa"] = chain_point_loads_E_eq6_Pa * 1e-9;
-    j["chain_point_loads_rig_reading_E_eq6_GPa"] = chain_point_loads_rig_reading_E_eq6_Pa * 1e-9;
-    j["chain_support_positions_E_eq6_GPa"] = chain_support_positions_E_eq6_Pa * 1e-9;
-    j["chain_rig_supports_E_eq6_GPa"] = chain_rig_supports_E_eq6_Pa * 1e-9;
-    j["chain_rig_loads_E_eq6_GPa"] = chain_rig_loads_E_eq6_Pa * 1e-9;
-  }
-  j["recorded_points"] = force_N.size();
   if (!stopped_early.empty()) j["stopped_early"] = stopped_early;
+  return j;
+}
+
+nlohmann::json DemBendingResult::to_json() const {
+  nlohmann::json j = DemMeasurement::to_json();
+  j.update(DemPrediction::to_json());
+  j.update(DemDiagnostics::to_json());
   return j;
 }
 

@@ -211,11 +211,11 @@ struct BuiltStraw {
   BondPairing pairing;
 };
 BuiltStraw build_middle_interface(const DemBendingCase& c) {
-  if (c.model->topology == Topology::fully_bonded)
+  if (c.model.topology == Topology::fully_bonded)
     throw std::invalid_argument("the fully bonded wall has no rigid-unit interfaces to map to a beam");
   System s;
-  const StrawLayout layout = build_straw(*c.model, c.bond, c.specimen.mass_per_length_kg_per_m, s);
-  return {middle_interface(s, layout, c.model->unit.height_m), c.model->pairing};
+  const StrawLayout layout = build_straw(c.model, c.bond, c.specimen.mass_per_length_kg_per_m, s);
+  return {middle_interface(s, layout, c.model.unit.height_m), c.model.pairing};
 }
 }  // namespace
 

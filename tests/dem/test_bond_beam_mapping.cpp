@@ -107,7 +107,7 @@ TEST(BondBeamMapping, BuiltStrawsRoundTripThroughThePublicInverse) {
   // per interface and the axis topology's single bond.
   DemBendingCase c = load_dem_bending_case(std::string(STRAW_SOURCE_DIR) + "/cases/paper/bending.toml");
   for (Topology t : {Topology::contact, Topology::axis}) {
-    c.model->topology = t;
+    c.model.topology = t;
     const double EI = 2.07e-3, GA = 1.2e3;  // about the paper tube's E I and k G A
     DemBendingCase mapped = c;
     mapped.bond = bond_parameters_for_beam(c, EI, GA);
@@ -115,9 +115,9 @@ TEST(BondBeamMapping, BuiltStrawsRoundTripThroughThePublicInverse) {
     EXPECT_NEAR(r.EI_Nm2 / EI, 1.0, 1e-10) << to_string(t);
     EXPECT_NEAR(r.GA_N / GA, 1.0, 1e-10) << to_string(t);
     EXPECT_GE(r.bonds_per_interface, 1);
-    EXPECT_DOUBLE_EQ(r.pitch_m, c.model->unit.height_m);
+    EXPECT_DOUBLE_EQ(r.pitch_m, c.model.unit.height_m);
   }
-  c.model->topology = Topology::fully_bonded;
+  c.model.topology = Topology::fully_bonded;
   EXPECT_THROW(bond_network_beam(c), std::invalid_argument);
 }
 

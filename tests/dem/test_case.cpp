@@ -69,10 +69,10 @@ TEST(DemCase, PaperCaseReads) {
   EXPECT_DOUBLE_EQ(c.bond.disk_radius_m, 2.11e-3);
   EXPECT_DOUBLE_EQ(c.bond.normal_stiffness_per_area_N_per_m3, 9.48e9);
   EXPECT_DOUBLE_EQ(c.bond.shear_stiffness_per_area_N_per_m3, 4.67e9);
-  EXPECT_EQ(c.model->unit.units, 54);
-  EXPECT_EQ(c.model->unit.spheres_per_ring, 16);
+  EXPECT_EQ(c.model.unit.units, 54);
+  EXPECT_EQ(c.model.unit.spheres_per_ring, 16);
   EXPECT_DOUBLE_EQ(c.rig.span_m, 71e-3);
-  EXPECT_EQ(c.model->topology, Topology::contact);
+  EXPECT_EQ(c.model.topology, Topology::contact);
 }
 
 TEST(DemCase, ErrorsNameFileLineAndKey) {

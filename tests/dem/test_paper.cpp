@@ -27,9 +27,7 @@ TEST(RateStudy, AxisTopologySlopeChangesLessThanHalfAPercentWhenTheSpeedIsHalved
       load_dem_bending_case(std::string(STRAW_SOURCE_DIR) + "/cases/verification/dem_axis_topology.toml");
   const DemBendingResult fast = run_dem_bending_test(c);
   DemBendingCase slow = c;
-  auto s = std::make_shared<SolverSettings>(*c.solver);
-  s->loading_speed_m_per_s = 0.5 * *c.solver->loading_speed_m_per_s;
-  slow.solver = s;
+  slow.solver.loading_speed_m_per_s = 0.5 * *c.solver.loading_speed_m_per_s;
   const DemBendingResult r = run_dem_bending_test(slow);
   EXPECT_NEAR(fast.slope_N_per_m, r.slope_N_per_m, 0.005 * r.slope_N_per_m);
   EXPECT_GT(fast.r_squared, 0.999);

@@ -244,10 +244,8 @@ TEST(QuasiStatic, FrictionlessStrawWithFreeDirectionsConverges) {
   DemBendingCase c = load_dem_bending_case(source("cases/verification/dem_axis_topology.toml"));
   const DemBendingCase q = with_method(c, "quasi_static");
   DemBendingCase f = q;
-  auto m = std::make_shared<StrawModel>(*q.model);
-  m->straw_steel.static_friction = 0;
-  m->straw_steel.rolling_friction = 0;
-  f.model = m;
+  f.model.straw_steel.static_friction = 0;
+  f.model.straw_steel.rolling_friction = 0;
   ThreePointBending rig(f);
   const DemBendingResult r = rig.run({});
   EXPECT_GT(r.E_eq6_Pa, 0);
@@ -273,9 +271,7 @@ TEST(DensityScaling, WeighsWithTheTrueMass) {
   // Settled on the supports under gravity with the inertia raised, the supports carry the true
   // weight of the straw (the scaled mass is inertial only).
   DemBendingCase c = with_density_scaling(load_dem_bending_case(source("cases/verification/dem_axis_gravity.toml")), 4.0);
-  auto so = std::make_shared<SolverSettings>(*c.solver);
-  so->settle_time_s = 0.1;
-  c.solver = so;
+  c.solver.settle_time_s = 0.1;
   ThreePointBending rig(c);
   rig.start_loading();
   const System& s = rig.system();

@@ -109,10 +109,10 @@ TEST(PaperTables, TableOneReadAsYoungsModulusSoftensTheContactsByTwoOnePlusNu) {
   EXPECT_EQ(dem::table1_moduli_name(v), "youngs_modulus");
   const auto back = dem::with_table1_moduli(v, "shear_modulus");
   // The printed 1 MPa (straw) and 10 GPa (steel) read as E: G = E / (2 (1 + nu)).
-  EXPECT_NEAR(v.model->straw.shear_modulus_Pa, 1e6 / 2.8, 1e-6);
-  EXPECT_NEAR(v.model->steel.shear_modulus_Pa, 10e9 / 2.6, 1e-3);
-  EXPECT_DOUBLE_EQ(back.model->straw.shear_modulus_Pa, 1e6);
-  EXPECT_DOUBLE_EQ(c.model->straw.shear_modulus_Pa, 1e6) << "the variant does not touch the original";
+  EXPECT_NEAR(v.model.straw.shear_modulus_Pa, 1e6 / 2.8, 1e-6);
+  EXPECT_NEAR(v.model.steel.shear_modulus_Pa, 10e9 / 2.6, 1e-3);
+  EXPECT_DOUBLE_EQ(back.model.straw.shear_modulus_Pa, 1e6);
+  EXPECT_DOUBLE_EQ(c.model.straw.shear_modulus_Pa, 1e6) << "the variant does not touch the original";
   EXPECT_THROW(dem::with_table1_moduli(c, "bulk_modulus"), std::invalid_argument);
   EXPECT_EQ(dem::table1_moduli_name(back), "shear_modulus");
 }
