@@ -282,52 +282,11 @@ AnovaRow make_row(std::string source, double ss, int df, std::optional<double> m
   return r;
 }
 
-}  // namespace
+// ---- fit_quadratic's parts, in the order it calls them (each fills its part of the fit) ----
 
-ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& transform,
-                                 std::vector<CodedFactor> factors) {
-  const int n = static_cast<int>(table.response.size());
-  const int k = static_cast<int>(table.factor_names.size());
-  if (k < 1) throw DesignError(table.source + ": the table has no factor columns");
-  if (table.actual.rows() != n || table.actual.cols() != k)
-    throw std::invalid_argument("fit_quadratic: inconsistent design table");
-
-  ResponseSurfaceFit fit;
-  fit.factors = factors.empty() ? coding_from_table(table) : std::move(factors);
-  fit.response_name = table.response_name;
-  fit.transform = transform;
-  fit.terms = QuadraticTerms::full(table.factor_names);
-  fit.n = n;
-  fit.p = static_cast<int>(fit.terms.terms.size());
-  const int p = fit.p;
-
-  const Eigen::MatrixXd coded = code(table, fit.factors);
-  const Eigen::MatrixXd X = fit.terms.model_matrix(coded);
-  const auto labels = term_labels(fit.terms, false);
-  check_rank(X, labels, n);
-
-  const Eigen::VectorXd y = transformed(table, transform);
-  fit.transformed_response = y;
-  fit.mean = y.mean();
-  {
-    const double mn = table.response.minCoeff(), mx = table.response.maxCoeff();
-    fit.max_over_min = mn > 0 ? mx / mn : std::numeric_limits<double>::infinity();
-  }
-
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-  fit.coefficients_coded = qr.solve(y);
-  fit.fitted = X * fit.coefficients_coded;
-  fit.residuals = y - fit.fitted;
-  fit.ss_residual = fit.residuals.squaredNorm();
-  fit.ss_total = (y.array() - fit.mean).square().sum();
-  fit.ss_model = fit.ss_total - fit.ss_residual;
-  fit.df_residual = n - p;
-
-  // Leverages h_ii: squared row norms of the thin Q of the QR (the hat matrix is Q Q^T).
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, p);
-  fit.leverage = Q.rowwise().squaredNorm();
-
-  // Replicates (identical coded settings) give the pure error.
+/// Replicates (identical coded settings) give the pure error.
+void add_pure_error(ResponseSurfaceFit& fit, const Eigen::MatrixXd& coded, const Eigen::VectorXd& y) {
+  const int n = fit.n, k = static_cast<int>(coded.cols());
   std::map<std::vector<long long>, std::vector<int>> groups;
   for (int i = 0; i < n; ++i) {
     std::vector<long long> key;
@@ -342,7 +301,17 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
     for (int i : members) fit.ss_pure_error += (y(i) - m) * (y(i) - m);
     fit.df_pure_error += static_cast<int>(members.size()) - 1;
   }
+}
 
+/// Whether the residual supports F tests (and why not), noted in the fit.
+struct ResidualTest {
+  bool has_df = false;  // residual degrees of freedom left
+  bool zero = false;    // the model interpolates the data
+  double tiny = 0;      // what counts as a zero sum of squares
+  std::optional<double> mean_square;
+  std::string why_no_F;
+};
+ResidualTest residual_test(ResponseSurfaceFit& fit) {
   const bool has_residual_df = fit.df_residual > 0;
   const double tiny = 1e-14 * std::max(fit.ss_total, 1e-300);
   const bool residual_zero = fit.ss_residual <= tiny;
@@ -353,9 +322,16 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
                                           : "";
   if (!has_residual_df) fit.notes.push_back("runs = model terms: no residual, no F tests, no Adeq Precision");
   if (has_residual_df && residual_zero) fit.notes.push_back("residual sum of squares is zero: F tests undefined");
+  return {has_residual_df, residual_zero, tiny, ms_res, why_no_F};
+}
 
-  // ANOVA.  Partial (Type III) SS: the increase of the residual when the term alone is dropped,
-  // which is what Design-Expert prints by default; sequential (Type I): in term order.
+/// ANOVA.  Partial (Type III) SS: the increase of the residual when the term alone is dropped,
+/// which is what Design-Expert prints by default; sequential (Type I): in term order.
+void add_anova(ResponseSurfaceFit& fit, const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const ResidualTest& rt) {
+  const int n = fit.n, p = fit.p;
+  const double tiny = rt.tiny;
+  const std::optional<double>& ms_res = rt.mean_square;
+  const std::string& why_no_F = rt.why_no_F;
   auto model_row = make_row("Model", fit.ss_model, p - 1, ms_res, fit.df_residual, why_no_F);
   fit.anova_partial.push_back(model_row);
   fit.anova_sequential.push_back(model_row);
@@ -410,8 +386,14 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
     fit.anova_partial.push_back(r);
     fit.anova_sequential.push_back(r);
   }
+}
 
-  // Fit statistics (Stat-Ease definitions).
+/// Fit statistics (Stat-Ease definitions). PRESS needs the leverages.
+void add_fit_statistics(ResponseSurfaceFit& fit, const DesignTable& table, const ResidualTest& rt) {
+  const int n = fit.n, p = fit.p;
+  const bool has_residual_df = rt.has_df, residual_zero = rt.zero;
+  const std::optional<double>& ms_res = rt.mean_square;
+  const std::string& why_no_F = rt.why_no_F;
   if (fit.ss_total <= 0) throw DesignError(table.source + ": the response is the same in every run; nothing to fit");
   fit.r_squared = 1.0 - fit.ss_residual / fit.ss_total;
   if (has_residual_df) {
@@ -449,8 +431,14 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
       fit.pred_r_squared = MaybeValue::of(1.0 - press / fit.ss_total);
     }
   }
+}
 
-  // Coefficient standard errors and 95 % intervals: cov(beta) = s^2 (X'X)^-1.
+/// Coefficient standard errors and 95 % intervals: cov(beta) = s^2 (X'X)^-1.
+void add_coefficient_intervals(ResponseSurfaceFit& fit, const Eigen::MatrixXd& X, const ResidualTest& rt) {
+  const int p = fit.p;
+  const bool has_residual_df = rt.has_df;
+  const std::optional<double>& ms_res = rt.mean_square;
+  const std::string& why_no_F = rt.why_no_F;
   const Eigen::MatrixXd XtXi = (X.transpose() * X).ldlt().solve(Eigen::MatrixXd::Identity(p, p));
   fit.xtx_inverse = XtXi;
   for (int t = 0; t < p; ++t) {
@@ -466,60 +454,117 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
       fit.ci_high.push_back(MaybeValue::none(why_no_F));
     }
   }
-  // Variance inflation factors of the non-intercept terms: VIF_j = 1 / (1 - R_j^2).
-  {
-    Eigen::MatrixXd Xc = X.rightCols(p - 1);
-    Xc.rowwise() -= Xc.colwise().mean();
-    const Eigen::MatrixXd C = Xc.transpose() * Xc;
-    const Eigen::MatrixXd Ci = C.ldlt().solve(Eigen::MatrixXd::Identity(p - 1, p - 1));
-    double worst = 0;
-    for (int j = 0; j < p - 1; ++j) {
-      fit.vif.push_back(C(j, j) * Ci(j, j));
-      worst = std::max(worst, fit.vif.back());
+}
+
+/// Variance inflation factors of the non-intercept terms: VIF_j = 1 / (1 - R_j^2).
+void add_variance_inflation(ResponseSurfaceFit& fit, const Eigen::MatrixXd& X) {
+  const int p = fit.p;
+  Eigen::MatrixXd Xc = X.rightCols(p - 1);
+  Xc.rowwise() -= Xc.colwise().mean();
+  const Eigen::MatrixXd C = Xc.transpose() * Xc;
+  const Eigen::MatrixXd Ci = C.ldlt().solve(Eigen::MatrixXd::Identity(p - 1, p - 1));
+  double worst = 0;
+  for (int j = 0; j < p - 1; ++j) {
+    fit.vif.push_back(C(j, j) * Ci(j, j));
+    worst = std::max(worst, fit.vif.back());
+  }
+  if (worst > 1e3)
+    fit.notes.push_back("nearly collinear terms: largest variance inflation factor " + format_fixed(worst, 1) +
+                        " (coefficients are poorly determined)");
+}
+
+/// Eq. 9 in actual units: substitute X_i = (x_i - m_i) / h_i and collect powers of x.
+void add_actual_coefficients(ResponseSurfaceFit& fit, int k) {
+  const int p = fit.p;
+  std::vector<double> a(p, 0.0);
+  std::vector<double> m(k), h(k);
+  for (int i = 0; i < k; ++i) {
+    m[i] = fit.factors[i].centre();
+    h[i] = fit.factors[i].half_range();
+  }
+  auto index_of = [&](int i, int j) {
+    for (int t = 0; t < p; ++t)
+      if (fit.terms.terms[t].i == i && fit.terms.terms[t].j == j) return t;
+    return -1;
+  };
+  const auto& b = fit.coefficients_coded;
+  for (int t = 0; t < p; ++t) {
+    const auto& term = fit.terms.terms[t];
+    if (term.i < 0) {
+      a[t] += b(t);
+    } else if (term.j < 0) {
+      const int i = term.i;
+      a[t] += b(t) / h[i];
+      a[0] -= b(t) * m[i] / h[i];
+    } else if (term.i == term.j) {
+      const int i = term.i;
+      a[t] += b(t) / (h[i] * h[i]);
+      a[index_of(i, -1)] -= 2 * b(t) * m[i] / (h[i] * h[i]);
+      a[0] += b(t) * m[i] * m[i] / (h[i] * h[i]);
+    } else {
+      const int i = term.i, j = term.j;
+      const double s = b(t) / (h[i] * h[j]);
+      a[t] += s;
+      a[index_of(i, -1)] -= s * m[j];
+      a[index_of(j, -1)] -= s * m[i];
+      a[0] += s * m[i] * m[j];
     }
-    if (worst > 1e3)
-      fit.notes.push_back("nearly collinear terms: largest variance inflation factor " + format_fixed(worst, 1) +
-                          " (coefficients are poorly determined)");
+  }
+  fit.coefficients_actual = a;
+}
+
+}  // namespace
+
+ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& transform,
+                                 std::vector<CodedFactor> factors) {
+  const int n = static_cast<int>(table.response.size());
+  const int k = static_cast<int>(table.factor_names.size());
+  if (k < 1) throw DesignError(table.source + ": the table has no factor columns");
+  if (table.actual.rows() != n || table.actual.cols() != k)
+    throw std::invalid_argument("fit_quadratic: inconsistent design table");
+
+  ResponseSurfaceFit fit;
+  fit.factors = factors.empty() ? coding_from_table(table) : std::move(factors);
+  fit.response_name = table.response_name;
+  fit.transform = transform;
+  fit.terms = QuadraticTerms::full(table.factor_names);
+  fit.n = n;
+  fit.p = static_cast<int>(fit.terms.terms.size());
+  const int p = fit.p;
+
+  const Eigen::MatrixXd coded = code(table, fit.factors);
+  const Eigen::MatrixXd X = fit.terms.model_matrix(coded);
+  const auto labels = term_labels(fit.terms, false);
+  check_rank(X, labels, n);
+
+  const Eigen::VectorXd y = transformed(table, transform);
+  fit.transformed_response = y;
+  fit.mean = y.mean();
+  {
+    const double mn = table.response.minCoeff(), mx = table.response.maxCoeff();
+    fit.max_over_min = mn > 0 ? mx / mn : std::numeric_limits<double>::infinity();
   }
 
-  // Eq. 9 in actual units: substitute X_i = (x_i - m_i) / h_i and collect powers of x.
-  {
-    std::vector<double> a(p, 0.0);
-    std::vector<double> m(k), h(k);
-    for (int i = 0; i < k; ++i) {
-      m[i] = fit.factors[i].centre();
-      h[i] = fit.factors[i].half_range();
-    }
-    auto index_of = [&](int i, int j) {
-      for (int t = 0; t < p; ++t)
-        if (fit.terms.terms[t].i == i && fit.terms.terms[t].j == j) return t;
-      return -1;
-    };
-    const auto& b = fit.coefficients_coded;
-    for (int t = 0; t < p; ++t) {
-      const auto& term = fit.terms.terms[t];
-      if (term.i < 0) {
-        a[t] += b(t);
-      } else if (term.j < 0) {
-        const int i = term.i;
-        a[t] += b(t) / h[i];
-        a[0] -= b(t) * m[i] / h[i];
-      } else if (term.i == term.j) {
-        const int i = term.i;
-        a[t] += b(t) / (h[i] * h[i]);
-        a[index_of(i, -1)] -= 2 * b(t) * m[i] / (h[i] * h[i]);
-        a[0] += b(t) * m[i] * m[i] / (h[i] * h[i]);
-      } else {
-        const int i = term.i, j = term.j;
-        const double s = b(t) / (h[i] * h[j]);
-        a[t] += s;
-        a[index_of(i, -1)] -= s * m[j];
-        a[index_of(j, -1)] -= s * m[i];
-        a[0] += s * m[i] * m[j];
-      }
-    }
-    fit.coefficients_actual = a;
-  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  fit.coefficients_coded = qr.solve(y);
+  fit.fitted = X * fit.coefficients_coded;
+  fit.residuals = y - fit.fitted;
+  fit.ss_residual = fit.residuals.squaredNorm();
+  fit.ss_total = (y.array() - fit.mean).square().sum();
+  fit.ss_model = fit.ss_total - fit.ss_residual;
+  fit.df_residual = n - p;
+
+  // Leverages h_ii: squared row norms of the thin Q of the QR (the hat matrix is Q Q^T).
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, p);
+  fit.leverage = Q.rowwise().squaredNorm();
+
+  add_pure_error(fit, coded, y);
+  const ResidualTest rt = residual_test(fit);
+  add_anova(fit, X, y, rt);
+  add_fit_statistics(fit, table, rt);
+  add_coefficient_intervals(fit, X, rt);
+  add_variance_inflation(fit, X);
+  add_actual_coefficients(fit, k);
   return fit;
 }
 
