@@ -25,7 +25,6 @@ namespace {
 
 constexpr double g_m_per_s2 = 9.80665;
 
-
 Plot convergence_plot(const TubeSequence& h, const TubeSequence& p) {
   Plot plot;
   plot.title = "FE tube: slope error against the Richardson extrapolation";
@@ -123,7 +122,8 @@ void run_beam(const std::string& case_path, const std::string& json_out) {
   std::cout << "beam theory of " << case_path << " (span " << format_significant(L * 1e3, 6) << " mm, overhangs "
             << format_significant(a * 1e3, 6) << " mm)\n";
   // Six significant digits, as every figure `straw` prints (the JSON file keeps full precision).
-  for (const auto& [key, v] : j.items()) std::cout << "  " << key << " = " << format_significant(v.get<double>(), 6) << "\n";
+  for (const auto& [key, v] : j.items())
+    std::cout << "  " << key << " = " << format_significant(v.get<double>(), 6) << "\n";
   if (!json_out.empty()) write_json(json_out, j);
 }
 
@@ -148,9 +148,9 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   report["gci_study"]["total_wall_s"] = t_gci;
   report["gci_study"]["mpi_ranks"] = mpi_size();
   if (root)
-    std::cout << "bench fem: paper tube h-sequence " << h.runs.front().dofs << " .. "
-              << h.runs.back().dofs << " dofs: slope_beam " << format_significant(h.runs.back().slope_beam_N_per_m * 1e-3, 6)
-              << " N/mm (GCI " << format_significant(100 * h.beam.gci_fine, 3) << " %), slope_load "
+    std::cout << "bench fem: paper tube h-sequence " << h.runs.front().dofs << " .. " << h.runs.back().dofs
+              << " dofs: slope_beam " << format_significant(h.runs.back().slope_beam_N_per_m * 1e-3, 6) << " N/mm (GCI "
+              << format_significant(100 * h.beam.gci_fine, 3) << " %), slope_load "
               << format_significant(h.runs.back().slope_load_N_per_m * 1e-3, 6) << " N/mm (GCI "
               << format_significant(100 * h.load.gci_fine, 3) << " %), " << format_significant(t_gci, 3) << " s on "
               << mpi_size() << " rank(s)\n";
@@ -163,13 +163,12 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   report["gci_study_p"]["total_wall_s"] = t_p;
   report["gci_study_p"]["mpi_ranks"] = mpi_size();
   if (root)
-    std::cout << "bench fem: paper tube p-sequence Q2-Q4, " << p.runs.front().dofs << " .. "
-              << p.runs.back().dofs << " dofs: slope_beam " << format_significant(p.runs.back().slope_beam_N_per_m * 1e-3, 6)
-              << " N/mm (GCI " << format_significant(100 * p.beam.gci_fine, 3) << " %"
-              << (p.beam.oscillatory ? ", oscillatory" : "") << "), slope_load "
-              << format_significant(p.runs.back().slope_load_N_per_m * 1e-3, 6) << " N/mm (GCI "
-              << format_significant(100 * p.load.gci_fine, 3) << " %), " << format_significant(t_p, 3) << " s on " << mpi_size()
-              << " rank(s)\n";
+    std::cout << "bench fem: paper tube p-sequence Q2-Q4, " << p.runs.front().dofs << " .. " << p.runs.back().dofs
+              << " dofs: slope_beam " << format_significant(p.runs.back().slope_beam_N_per_m * 1e-3, 6) << " N/mm (GCI "
+              << format_significant(100 * p.beam.gci_fine, 3) << " %" << (p.beam.oscillatory ? ", oscillatory" : "")
+              << "), slope_load " << format_significant(p.runs.back().slope_load_N_per_m * 1e-3, 6) << " N/mm (GCI "
+              << format_significant(100 * p.load.gci_fine, 3) << " %), " << format_significant(t_p, 3) << " s on "
+              << mpi_size() << " rank(s)\n";
 
   // 2. Time and memory against unknowns, CG + ML AMG with the rigid-body modes.
   CsvTable t;
@@ -194,8 +193,8 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
       if (root)
         std::cout << "bench fem: " << r.dofs << " dofs: " << format_significant(r.wall_s, 4) << " s (assemble "
                   << format_significant(r.assemble_s, 3) << " s, solve " << format_significant(r.solve_s, 3) << " s, "
-                  << r.solver_iterations << " CG iterations), peak memory "
-                  << format_significant(r.memory_peak_MB, 4) << " MB per rank" << std::endl;
+                  << r.solver_iterations << " CG iterations), peak memory " << format_significant(r.memory_peak_MB, 4)
+                  << " MB per rank" << std::endl;
     }
   report["scaling"] = nlohmann::json::array();
   for (const auto& row : t.rows) {

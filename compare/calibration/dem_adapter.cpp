@@ -47,7 +47,8 @@ CalibrationModel dem_calibration_model(const std::string& case_path, ModulusRead
     d.modulus_reading = to_string(reading);
     for (ModulusReading mr : all_modulus_readings())
       if (run.retried.empty() || reads_indenter(mr))
-        d.E_by_reading_GPa[to_string(mr) + "_GPa"] = modulus_Pa(run.run_case, run.result, mr, c.evaluation.deflection_m) * 1e-9;
+        d.E_by_reading_GPa[to_string(mr) + "_GPa"] =
+            modulus_Pa(run.run_case, run.result, mr, c.evaluation.deflection_m) * 1e-9;
     d.retried = run.retried;
     d.result = std::move(run.result);
     BendingRunResult r;

@@ -91,8 +91,6 @@ DesignTable design_table(const std::vector<DesignRun>& design, const std::vector
   return t;
 }
 
-
-
 // One-factor refinement with model runs (each stored as a sweep run, so a rerun reuses them).
 nlohmann::json refine_with_model(const PipelineOptions& o, const CalibrationSettings& s, const ResponseSurfaceFit& fit,
                                  const PickedSolution& picked, double E_picked, double target, const RunModel& model) {
@@ -336,9 +334,10 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
                            {"target_GPa", target}, {"parameters", p}, {"solve_s", solve_s}, {"model", o.model}};
   std::ostringstream txt;
   txt << "Closed-form calibration to E = " << format_fixed(target, 4) << " GPa, model " << o.model << ": disk radius "
-      << format_scientific(p.value("disk_radius_m", 0.0), 4) << " m, k_nb " << format_scientific(p.value("normal_stiffness_per_area_N_per_m3", 0.0), 4)
-      << ", k_tb " << format_scientific(p.value("shear_stiffness_per_area_N_per_m3", 0.0), 4) << " N/m^3 (solved in " << format_fixed(solve_s, 4)
-      << " s)\n";
+      << format_scientific(p.value("disk_radius_m", 0.0), 4) << " m, k_nb "
+      << format_scientific(p.value("normal_stiffness_per_area_N_per_m3", 0.0), 4) << ", k_tb "
+      << format_scientific(p.value("shear_stiffness_per_area_N_per_m3", 0.0), 4) << " N/m^3 (solved in "
+      << format_fixed(solve_s, 4) << " s)\n";
   if (c.validate) {
     PipelineOptions vo = o;
     vo.distribution = Distribution{};
@@ -346,7 +345,8 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
     const auto out = run_sweep({{"closed-form", p}}, model, sweep_options(vo, o.out_dir + "/validation", "validation"));
     const double E = modulus_of(out.results[0], "validation run closed-form");
     result["validation"] = {{"E_GPa", E}, {"relative_error_to_target", (E - target) / target}};
-    txt << "validation run: E = " << format_fixed(E, 4) << " GPa (" << format_fixed(100 * (E - target) / target, 4) << " % to the target)\n";
+    txt << "validation run: E = " << format_fixed(E, 4) << " GPa (" << format_fixed(100 * (E - target) / target, 4)
+        << " % to the target)\n";
   }
   result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result["text"] = txt.str();
@@ -445,7 +445,8 @@ nlohmann::json uncertainty(const ResponseSurfaceFit& fit, const CalibrationSetti
     const char* name;
     double lo, hi;
   };
-  for (const Band b : {Band{"stem_sd", target - sd, target + sd}, Band{"mean_ci95", target - half95, target + half95}}) {
+  for (const Band b :
+       {Band{"stem_sd", target - sd, target + sd}, Band{"mean_ci95", target - half95, target + half95}}) {
     nlohmann::json bj = {{"E_low_GPa", b.lo}, {"E_high_GPa", b.hi}};
     for (double e : {b.lo, b.hi}) {
       if (!(e > 0) || !fit.transform.defined_at(e)) continue;
@@ -485,8 +486,8 @@ nlohmann::json validation_runs(const PipelineOptions& o, const CalibrationSettin
   nlohmann::json v;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const double E = modulus_of(out.results[i], "validation run " + runs[i].id);
-    v[runs[i].id] = {{"parameters", runs[i].parameters}, {"E_GPa", E},
-                     {"relative_error_to_target", (E - target) / target}};
+    v[runs[i].id] = {
+        {"parameters", runs[i].parameters}, {"E_GPa", E}, {"relative_error_to_target", (E - target) / target}};
   }
   if (s.paper) {
     // The paper's own validation at its point, against its target (the case's target_GPa).
@@ -502,12 +503,14 @@ std::string calibration_text(const nlohmann::json& result, const PipelineOptions
                              int points) {
   const int k = static_cast<int>(s.factors.size());
   std::ostringstream txt;
-  txt << "Calibration to E = " << format_fixed(target, 4) << " GPa (SD " << format_fixed(sd, 4) << " GPa), model " << o.model << "\n";
-  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << format_fixed(fit.r_squared, 4) << ", Adeq Precision "
-      << fit.adeq_precision.text(2) << "\n";
+  txt << "Calibration to E = " << format_fixed(target, 4) << " GPa (SD " << format_fixed(sd, 4) << " GPa), model "
+      << o.model << "\n";
+  txt << "fitted " << fit.transform.describe("E_GPa") << ": R^2 " << format_fixed(fit.r_squared, 4)
+      << ", Adeq Precision " << fit.adeq_precision.text(2) << "\n";
   txt << "solution surface: " << points << " sampled points -> " << o.out_dir << "/solution_surface.csv\n";
   txt << "picked (" << s.pick_rule << "):";
-  for (int f = 0; f < k; ++f) txt << " " << s.factors[f].symbol << " = " << format_scientific(picked.actual(f), 4) << " " << s.factors[f].unit;
+  for (int f = 0; f < k; ++f)
+    txt << " " << s.factors[f].symbol << " = " << format_scientific(picked.actual(f), 4) << " " << s.factors[f].unit;
   txt << ", predicted " << format_fixed(picked.predicted, 4) << " GPa\n";
   if (s.paper) {
     txt << "paper's point (";
@@ -519,27 +522,30 @@ std::string calibration_text(const nlohmann::json& result, const PipelineOptions
     for (const char* id : {"picked", "paper", "closed-form"})
       if (result["validation"].contains(id) && result["validation"][id].contains("E_GPa"))
         txt << "validation run '" << id << "': E = " << format_fixed(result["validation"][id]["E_GPa"].get<double>(), 4)
-            << " GPa, relative error " << format_fixed(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2)
-            << " %\n";
+            << " GPa, relative error "
+            << format_fixed(100 * result["validation"][id]["relative_error_to_target"].get<double>(), 2) << " %\n";
     if (s.paper)
       txt << "(paper: " << format_fixed(s.paper->simulated_E_GPa, 4) << " vs " << format_fixed(s.target_GPa, 4)
           << " GPa, " << format_fixed(100 * (s.paper->simulated_E_GPa - s.target_GPa) / s.target_GPa, 2) << " %)\n";
     if (result.contains("refined")) {
       const auto& rf = result["refined"];
-      txt << "refined with the model along " << rf["factor"].get<std::string>() << ": " << rf["status"].get<std::string>()
-          << ", " << rf["extra_model_runs"].get<int>() << " extra runs, E = " << format_fixed(rf["E_GPa"].get<double>(), 4)
-          << " GPa, relative error " << format_fixed(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
-      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it) txt << " " << it.key() << " = " << format_scientific(it->get<double>(), 4);
+      txt << "refined with the model along " << rf["factor"].get<std::string>() << ": "
+          << rf["status"].get<std::string>() << ", " << rf["extra_model_runs"].get<int>()
+          << " extra runs, E = " << format_fixed(rf["E_GPa"].get<double>(), 4) << " GPa, relative error "
+          << format_fixed(100 * rf["relative_error_to_target"].get<double>(), 2) << " % at";
+      for (auto it = rf["actual"].begin(); it != rf["actual"].end(); ++it)
+        txt << " " << it.key() << " = " << format_scientific(it->get<double>(), 4);
       txt << "\n";
     }
   }
   for (const char* band : {"stem_sd", "mean_ci95"}) {
     const auto& b = result["uncertainty"][band];
-    txt << "E in [" << format_fixed(b["E_low_GPa"].get<double>(), 4) << ", " << format_fixed(b["E_high_GPa"].get<double>(), 4) << "] GPa ("
-        << band << "), one factor at a time:";
+    txt << "E in [" << format_fixed(b["E_low_GPa"].get<double>(), 4) << ", "
+        << format_fixed(b["E_high_GPa"].get<double>(), 4) << "] GPa (" << band << "), one factor at a time:";
     if (b.contains("one_at_a_time"))
       for (auto it = b["one_at_a_time"].begin(); it != b["one_at_a_time"].end(); ++it)
-        txt << " " << it.key() << " [" << format_scientific((*it)[0].get<double>(), 3) << ", " << format_scientific((*it)[1].get<double>(), 3) << "]";
+        txt << " " << it.key() << " [" << format_scientific((*it)[0].get<double>(), 3) << ", "
+            << format_scientific((*it)[1].get<double>(), 3) << "]";
     txt << "\n";
   }
   return txt.str();

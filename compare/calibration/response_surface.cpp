@@ -73,8 +73,7 @@ bool Transform::defined_at(double y) const {
 }
 
 double Transform::apply(double y) const {
-  if (!defined_at(y))
-    throw std::domain_error(describe("y") + " is not defined at y = " + format_fixed(y, 6));
+  if (!defined_at(y)) throw std::domain_error(describe("y") + " is not defined at y = " + format_fixed(y, 6));
   const double w = y + shift;
   switch (kind) {
     case Kind::none: return w;
@@ -237,8 +236,9 @@ std::vector<CodedFactor> coding_from_table(const DesignTable& t) {
   for (Eigen::Index c = 0; c < t.actual.cols(); ++c) {
     const double lo = t.actual.col(c).minCoeff(), hi = t.actual.col(c).maxCoeff();
     if (!(hi > lo))
-      throw DesignError("factor " + t.factor_names[c] + " has the same value (" + format_significant(lo, 5, Sign::always) +
-                        ") in every run of " + t.source + ": it cannot be coded and has no effect to estimate");
+      throw DesignError("factor " + t.factor_names[c] + " has the same value (" +
+                        format_significant(lo, 5, Sign::always) + ") in every run of " + t.source +
+                        ": it cannot be coded and has no effect to estimate");
     f.push_back({t.factor_names[c], lo, hi});
   }
   return f;
@@ -592,12 +592,14 @@ std::string ResponseSurfaceFit::equation_coded() const {
   std::ostringstream s;
   const auto L = term_labels(terms, true);
   s << transform.describe(response_name) << " =";
-  for (int t = 0; t < p; ++t) s << " " << format_significant(coefficients_coded(t), 6, Sign::always) << (t ? " " + L[t] : "");
+  for (int t = 0; t < p; ++t)
+    s << " " << format_significant(coefficients_coded(t), 6, Sign::always) << (t ? " " + L[t] : "");
   s << "\n  where";
   for (std::size_t i = 0; i < factors.size(); ++i)
     s << (i ? "," : "") << " " << static_cast<char>('A' + i) << " = coded " << factors[i].name << " (2 ("
-      << factors[i].name << " - " << format_significant(factors[i].centre(), 6, Sign::always).substr(factors[i].centre() >= 0 ? 1 : 0)
-      << ") / " << format_significant(factors[i].high - factors[i].low, 6, Sign::always).substr(1) << ")";
+      << factors[i].name << " - "
+      << format_significant(factors[i].centre(), 6, Sign::always).substr(factors[i].centre() >= 0 ? 1 : 0) << ") / "
+      << format_significant(factors[i].high - factors[i].low, 6, Sign::always).substr(1) << ")";
   return s.str();
 }
 
@@ -695,8 +697,9 @@ std::string ResponseSurfaceFit::report() const {
   s << "\nCoefficients (coded)           estimate       95% CI low      95% CI high    VIF\n";
   const auto L = term_labels(terms, true);
   for (int t = 0; t < p; ++t) {
-    std::snprintf(line, sizeof line, "  %-26s %14.6g %16s %16s %6s\n", (L[t] + " " + (t ? terms.terms[t].label : "")).c_str(),
-                  coefficients_coded(t), ci_low[t].value ? format_significant(*ci_low[t].value, 6, Sign::always).c_str() : "n/a",
+    std::snprintf(line, sizeof line, "  %-26s %14.6g %16s %16s %6s\n",
+                  (L[t] + " " + (t ? terms.terms[t].label : "")).c_str(), coefficients_coded(t),
+                  ci_low[t].value ? format_significant(*ci_low[t].value, 6, Sign::always).c_str() : "n/a",
                   ci_high[t].value ? format_significant(*ci_high[t].value, 6, Sign::always).c_str() : "n/a",
                   t ? format_fixed(vif[t - 1], 2).c_str() : "");
     s << line;
@@ -846,7 +849,9 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
         pick = s;
     if (std::isnan(pick)) pick = std::round(best * 100) / 100;
     r.recommended_lambda = pick;
-    r.recommended = pick == 0 ? "log" : pick == 0.5 ? "sqrt" : "power:" + format_significant(pick, 4, Sign::always).substr(pick >= 0 ? 1 : 0);
+    r.recommended = pick == 0     ? "log"
+                    : pick == 0.5 ? "sqrt"
+                                  : "power:" + format_significant(pick, 4, Sign::always).substr(pick >= 0 ? 1 : 0);
   }
   return r;
 }

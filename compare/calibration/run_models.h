@@ -21,10 +21,10 @@ namespace straw::calibration {
 
 /// What the DEM adds to a calibration run's result.
 struct DemRunDetails {
-  std::string modulus_reading;                    // the reading E_GPa is
+  std::string modulus_reading;                     // the reading E_GPa is
   std::map<std::string, double> E_by_reading_GPa;  // "<reading>_GPa" -> E (indenter readings only when retried)
-  dem::DemBendingResult result;                   // the run the readings come from
-  std::string retried;                            // why the run was loaded again to a tenth ("" if not)
+  dem::DemBendingResult result;                    // the run the readings come from
+  std::string retried;                             // why the run was loaded again to a tenth ("" if not)
 };
 
 /// One model run at one set of bond parameters.

@@ -130,7 +130,8 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
   for (std::size_t k = 0; k < pending.size(); ++k)
     if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(pending[k]);
 
-  ProgressBar bar(o.progress && dist.rank == 0, o.label, dist.size == 1 ? unique : static_cast<int>(mine.size()) + reused);
+  ProgressBar bar(o.progress && dist.rank == 0, o.label,
+                  dist.size == 1 ? unique : static_cast<int>(mine.size()) + reused);
   std::atomic<int> done{reused}, executed{0};
   std::string first_error;
   bar.update(done, reused);
@@ -141,7 +142,9 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
       const auto r0 = std::chrono::steady_clock::now();
       nlohmann::json result = model(run.parameters);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-      nlohmann::json record = {{"id", run.id}, {"parameters", run.parameters}, {"result", std::move(result)},
+      nlohmann::json record = {{"id", run.id},
+                               {"parameters", run.parameters},
+                               {"result", std::move(result)},
                                {"timing", {{"wall_s", wall}}}};
       write_json(run_file(o.dir, run.id), record);
       ++executed;

@@ -210,7 +210,8 @@ void write_comparison_report(const std::string& dir) {
     const auto& pv = c.at("provenance");
     h << "; command <code>" << html_escape(pv.value("command", "")) << "</code>; commit <code>"
       << html_escape(pv.value("commit", "")) << "</code>; " << html_escape(pv.value("date_utc", ""));
-    if (pv.contains("wall_s") && pv.at("wall_s").is_number()) h << "; wall time " << html_figure(pv.at("wall_s")) << " s";
+    if (pv.contains("wall_s") && pv.at("wall_s").is_number())
+      h << "; wall time " << html_figure(pv.at("wall_s")) << " s";
   }
   h << ".</p>\n";
 
@@ -218,15 +219,13 @@ void write_comparison_report(const std::string& dir) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& q : c.at("quantities")) {
     const bool gated = q.at("gated").get<bool>();
-    rows.push_back({"<b>" + html_escape(q.at("name")) + "</b>", html_figure(q.at("dem")), html_figure(q.at("fem")),
-                    html_figure(q.at("beam")), html_escape(q.at("reference").get<std::string>()),
-                    q.at("rel_diff").is_number() ? html_figure(100 * q.at("rel_diff").get<double>(), 3) + " %"
-                                                 : "&ndash;",
-                    gated ? html_figure(100 * q.at("tolerance").get<double>(), 3) + " %" : "not gated",
-                    gated ? (q.at("pass").get<bool>() ? "<span class=pass>pass</span>"
-                                                      : "<span class=fail>FAIL</span>")
-                          : "",
-                    html_escape(q.value("explanation", ""))});
+    rows.push_back(
+        {"<b>" + html_escape(q.at("name")) + "</b>", html_figure(q.at("dem")), html_figure(q.at("fem")),
+         html_figure(q.at("beam")), html_escape(q.at("reference").get<std::string>()),
+         q.at("rel_diff").is_number() ? html_figure(100 * q.at("rel_diff").get<double>(), 3) + " %" : "&ndash;",
+         gated ? html_figure(100 * q.at("tolerance").get<double>(), 3) + " %" : "not gated",
+         gated ? (q.at("pass").get<bool>() ? "<span class=pass>pass</span>" : "<span class=fail>FAIL</span>") : "",
+         html_escape(q.value("explanation", ""))});
   }
   h << "<h2>Quantities</h2>\n"
     << table_html({"quantity", "DEM", "FE", "beam", "reference", "gap", "tolerance", "gate", "why"},
@@ -238,9 +237,8 @@ void write_comparison_report(const std::string& dir) {
     for (const auto& m : c.at("budgets")) {
       auto pct = [&](const char* k) { return html_figure(100 * m.at(k).get<double>(), 3) + " %"; };
       b.push_back({html_escape(m.at("model")), html_figure(m.at("bending_mm_per_N")), pct("share_bending"),
-                   html_figure(m.at("shear_mm_per_N")), pct("share_shear"),
-                   html_figure(m.at("discreteness_mm_per_N")), html_figure(m.at("unexplained_mm_per_N")),
-                   html_figure(m.at("local_contact_mm_per_N")),
+                   html_figure(m.at("shear_mm_per_N")), pct("share_shear"), html_figure(m.at("discreteness_mm_per_N")),
+                   html_figure(m.at("unexplained_mm_per_N")), html_figure(m.at("local_contact_mm_per_N")),
                    pct("share_local_contact"), html_figure(m.at("rig_mm_per_N")),
                    html_figure(m.at("centreline_mm_per_N")), html_figure(m.at("indenter_mm_per_N"))});
     }

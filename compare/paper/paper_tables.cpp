@@ -438,8 +438,9 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
         "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < ranking.size(); ++i) {
     const auto& r = ranking[i];
-    md << "| " << i + 1 << " | " << r.interpretation << " | " << r.reading << " | " << format_significant(r.rms_log_ratio, 3) << " | "
-       << format_fixed(r.mean_log_ratio, 2, Sign::always) << " | " << format_significant(r.max_abs_log_ratio, 3) << " | " << r.points
+    md << "| " << i + 1 << " | " << r.interpretation << " | " << r.reading << " | "
+       << format_significant(r.rms_log_ratio, 3) << " | " << format_fixed(r.mean_log_ratio, 2, Sign::always) << " | "
+       << format_significant(r.max_abs_log_ratio, 3) << " | " << r.points
        << (r.failed ? " (" + std::to_string(r.failed) + " failed)" : std::string()) << " |\n";
   }
   auto point_table = [&](const std::string& interp, const std::string& title) {
@@ -456,12 +457,19 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
       const auto& p = j["points"][k];
       const auto& run = in->at("runs")[k];
       md << "| " << p["id"].get<std::string>() << " | " << format_significant(p["R_b_mm"].get<double>(), 4) << " | "
-         << format_significant(p["k_nb_N_per_m3"].get<double>(), 4) << " | " << format_significant(p["k_tb_N_per_m3"].get<double>(), 4) << " | "
+         << format_significant(p["k_nb_N_per_m3"].get<double>(), 4) << " | "
+         << format_significant(p["k_tb_N_per_m3"].get<double>(), 4) << " | "
          << format_significant(p["paper_E_GPa"].get<double>(), 4) << " |";
       for (const auto& r : names)
-        md << " " << (run.contains("E_GPa") && run["E_GPa"].contains(r) ? format_significant(run["E_GPa"][r].get<double>(), 4) : "-") << " |";
+        md << " "
+           << (run.contains("E_GPa") && run["E_GPa"].contains(r) ? format_significant(run["E_GPa"][r].get<double>(), 4)
+                                                                 : "-")
+           << " |";
       for (const auto& r : names)
-        md << " " << (run.contains("log_ratio") && run["log_ratio"].contains(r) ? format_fixed(run["log_ratio"][r].get<double>(), 2, Sign::always) : "-")
+        md << " "
+           << (run.contains("log_ratio") && run["log_ratio"].contains(r)
+                   ? format_fixed(run["log_ratio"][r].get<double>(), 2, Sign::always)
+                   : "-")
            << " |";
       md << "\n";
     }
