@@ -143,6 +143,76 @@ SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& 
   return r;
 }
 
+/// The gated quantities of the side-by-side run: slopes and Eq. 6 moduli, centreline and indenter.
+std::vector<Quantity> side_by_side_quantities(const SideBySide& r, const fem::TubeCase& tc, const CompareSettings& cs) {
+  auto q = [&cs](const std::string& name, double dem, double fem, double beam, std::string why) {
+    return Quantity{name, dem, fem, beam, cs.gates.reference, cs.gates.tolerance_for(name),
+                    std::move(why)};
+  };
+  const double I = annulus_second_moment(tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m);
+  const double L = tc.rig.span_m;
+  std::vector<Quantity> out;
+  const ComplianceBudget& db = r.budgets.back();
+  const double dem_local_share = db.local_m_per_N / db.indenter_m_per_N();
+  out.push_back(q("slope_centreline_N_per_mm", 1e-3 * r.dem.slope_N_per_m, 1e-3 * r.fem.slope_beam_N_per_m,
+                  1e-3 * r.beam.slope_timoshenko_N_per_m,
+                  "DEM: midspan centreline; FE: section-averaged midspan; beam: Timoshenko"));
+  out.push_back(
+      q("slope_indenter_N_per_mm", 1e-3 * r.dem.slope_indenter_N_per_m, 1e-3 * r.fem.slope_load_N_per_m,
+        1e-3 * r.beam.slope_timoshenko_N_per_m,
+        "DEM local contact is " + percent(dem_local_share) + " of its indenter compliance (soft Hertz contacts)"));
+  out.push_back(q("E_eq6_centreline_GPa", 1e-9 * r.dem.E_eq6_Pa, 1e-9 * r.fem.E_eq6_beam_Pa,
+                  1e-9 * modulus_eq6(r.beam.slope_timoshenko_N_per_m, L, I), "Eq. 6 on the centreline slope"));
+  out.push_back(q("E_eq6_indenter_GPa", 1e-9 * r.dem.E_eq6_indenter_Pa, 1e-9 * r.fem.E_eq6_load_Pa,
+                  1e-9 * modulus_eq6(r.beam.slope_timoshenko_N_per_m, L, I),
+                  "Eq. 6 on the indenter slope (what a tester measures)"));
+  Quantity fb = q("fem_vs_timoshenko_slope_N_per_mm", 1e-3 * r.fem.slope_beam_N_per_m,
+                  1e-3 * r.fem.slope_beam_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
+                  "FE section average against Timoshenko (checks the FE)");
+  fb.reference = "beam";
+  out.push_back(fb);
+
+  return out;
+}
+
+/// Explanations, each computed from the compliance budgets of this run.
+nlohmann::json explanations(const SideBySide& r, const fem::TubeCase& tc) {
+  const double L = tc.rig.span_m;
+  const ComplianceBudget& db = r.budgets.back();
+  const double dem_local_share = db.local_m_per_N / db.indenter_m_per_N();
+  const ComplianceBudget& bb = r.budgets.front();
+  const ComplianceBudget& fbud = r.budgets[1];
+  nlohmann::json notes = nlohmann::json::array();
+  notes.push_back("Shear is " + percent(bb.shear_m_per_N / bb.centreline_m_per_N()) +
+                  " of the Timoshenko compliance at L/D = " +
+                  std::to_string(L / tc.specimen.outer_diameter_m).substr(0, 5) + " (Cowper k = " +
+                  std::to_string(beam::cowper_shear_coefficient(
+                                     {tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m}, tc.material.nu_LT))
+                      .substr(0, 5) +
+                  "); Eq. 6 ignores it, so every Eq. 6 modulus here is an apparent one.");
+  notes.push_back(
+      "FE: the load point sinks " + percent(fbud.local_m_per_N / fbud.indenter_m_per_N()) +
+      " more than the section average (wall ovalisation under the load patch); FE section "
+      "average vs Timoshenko differs by " +
+      percent(std::abs(1.0 / r.fem.slope_beam_N_per_m - bb.centreline_m_per_N()) / bb.centreline_m_per_N()) + ".");
+  notes.push_back("DEM: the Hertz contacts at nose and supports are " + percent(dem_local_share) +
+                  " of the indenter-measured compliance (straw-steel contacts with the case's straw shear "
+                  "modulus); a tester that reads the crosshead would report E_eq6 = " +
+                  std::to_string(1e-9 * r.dem.E_eq6_indenter_Pa).substr(0, 6) + " GPa instead of " +
+                  std::to_string(1e-9 * r.dem.E_eq6_Pa).substr(0, 6) + " GPa.");
+  notes.push_back(
+      "DEM: the bond network as a beam (EI = " + std::to_string(r.dem.predicted_EI_N_m2).substr(0, 8) + " N m^2, " +
+      std::to_string(
+          r.dem.bonds_per_interface.empty() ? 0 : r.dem.bonds_per_interface[r.dem.bonds_per_interface.size() / 2]) +
+      " bonds per interface) predicts a centreline slope of " +
+      std::to_string(1e-3 * r.dem.predicted_slope_N_per_m).substr(0, 6) + " N/mm; the run gives " +
+      std::to_string(1e-3 * r.dem.slope_N_per_m).substr(0, 6) + " N/mm: the remainder (" +
+      percent(db.unexplained_m_per_N / db.centreline_m_per_N()) +
+      " of the centreline compliance) is discreteness of the rigid units, the support reaction "
+      "spreading beyond the inner edges on soft contacts, and friction.");
+  return notes;
+}
+
 }  // namespace
 
 void validate_compare_section(const Table& root) { read_compare_settings(root); }
@@ -160,33 +230,8 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   make_directories(opt.out_dir);
   const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress, opt.threads);
 
-  auto q = [&](const std::string& name, double dem, double fem, double beam, std::string why) {
-    return Quantity{name, dem, fem, beam, cs.gates.reference, cs.gates.tolerance_for(name),
-                    std::move(why)};
-  };
-  const double I = annulus_second_moment(tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m);
-  const double L = tc.rig.span_m;
   ComparisonOutcome out;
-  const ComplianceBudget& db = r.budgets.back();
-  const double dem_local_share = db.local_m_per_N / db.indenter_m_per_N();
-  out.quantities.push_back(q("slope_centreline_N_per_mm", 1e-3 * r.dem.slope_N_per_m,
-                             1e-3 * r.fem.slope_beam_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
-                             "DEM: midspan centreline; FE: section-averaged midspan; beam: Timoshenko"));
-  out.quantities.push_back(q("slope_indenter_N_per_mm", 1e-3 * r.dem.slope_indenter_N_per_m,
-                             1e-3 * r.fem.slope_load_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
-                             "DEM local contact is " + percent(dem_local_share) +
-                                 " of its indenter compliance (soft Hertz contacts)"));
-  out.quantities.push_back(q("E_eq6_centreline_GPa", 1e-9 * r.dem.E_eq6_Pa, 1e-9 * r.fem.E_eq6_beam_Pa,
-                             1e-9 * modulus_eq6(r.beam.slope_timoshenko_N_per_m, L, I), "Eq. 6 on the centreline slope"));
-  out.quantities.push_back(q("E_eq6_indenter_GPa", 1e-9 * r.dem.E_eq6_indenter_Pa,
-                             1e-9 * r.fem.E_eq6_load_Pa,
-                             1e-9 * modulus_eq6(r.beam.slope_timoshenko_N_per_m, L, I),
-                             "Eq. 6 on the indenter slope (what a tester measures)"));
-  Quantity fb = q("fem_vs_timoshenko_slope_N_per_mm", 1e-3 * r.fem.slope_beam_N_per_m,
-                  1e-3 * r.fem.slope_beam_N_per_m, 1e-3 * r.beam.slope_timoshenko_N_per_m,
-                  "FE section average against Timoshenko (checks the FE)");
-  fb.reference = "beam";
-  out.quantities.push_back(fb);
+  out.quantities = side_by_side_quantities(r, tc, cs);
 
   std::string span_note;
   if (opt.studies && !cs.span_ratios.empty()) {
@@ -222,33 +267,7 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   j["fem_slope_beam_N_per_mm"] = 1e-3 * r.fem.slope_beam_N_per_m;
   j["beam_slope_timoshenko_N_per_mm"] = 1e-3 * r.beam.slope_timoshenko_N_per_m;
   j["beam_slope_euler_bernoulli_N_per_mm"] = 1e-3 * r.beam.slope_euler_bernoulli_N_per_m;
-  // Explanations, each computed from the budget of this run.
-  const ComplianceBudget& bb = r.budgets.front();
-  const ComplianceBudget& fbud = r.budgets[1];
-  nlohmann::json notes = nlohmann::json::array();
-  notes.push_back("Shear is " + percent(bb.shear_m_per_N / bb.centreline_m_per_N()) +
-                  " of the Timoshenko compliance at L/D = " +
-                  std::to_string(L / tc.specimen.outer_diameter_m).substr(0, 5) + " (Cowper k = " +
-                  std::to_string(beam::cowper_shear_coefficient(
-                      {tc.specimen.outer_diameter_m, tc.specimen.wall_thickness_m}, tc.material.nu_LT)).substr(0, 5) +
-                  "); Eq. 6 ignores it, so every Eq. 6 modulus here is an apparent one.");
-  notes.push_back("FE: the load point sinks " + percent(fbud.local_m_per_N / fbud.indenter_m_per_N()) +
-                  " more than the section average (wall ovalisation under the load patch); FE section "
-                  "average vs Timoshenko differs by " +
-                  percent(std::abs(1.0 / r.fem.slope_beam_N_per_m - bb.centreline_m_per_N()) / bb.centreline_m_per_N()) + ".");
-  notes.push_back("DEM: the Hertz contacts at nose and supports are " + percent(dem_local_share) +
-                  " of the indenter-measured compliance (straw-steel contacts with the case's straw shear "
-                  "modulus); a tester that reads the crosshead would report E_eq6 = " +
-                  std::to_string(1e-9 * r.dem.E_eq6_indenter_Pa).substr(0, 6) + " GPa instead of " +
-                  std::to_string(1e-9 * r.dem.E_eq6_Pa).substr(0, 6) + " GPa.");
-  notes.push_back("DEM: the bond network as a beam (EI = " + std::to_string(r.dem.predicted_EI_N_m2).substr(0, 8) +
-                  " N m^2, " + std::to_string(r.dem.bonds_per_interface.empty() ? 0 : r.dem.bonds_per_interface[r.dem.bonds_per_interface.size() / 2]) +
-                  " bonds per interface) predicts a centreline slope of " +
-                  std::to_string(1e-3 * r.dem.predicted_slope_N_per_m).substr(0, 6) + " N/mm; the run gives " +
-                  std::to_string(1e-3 * r.dem.slope_N_per_m).substr(0, 6) + " N/mm: the remainder (" +
-                  percent(db.unexplained_m_per_N / db.centreline_m_per_N()) +
-                  " of the centreline compliance) is discreteness of the rigid units, the support reaction "
-                  "spreading beyond the inner edges on soft contacts, and friction.");
+  nlohmann::json notes = explanations(r, tc);
   if (!span_note.empty()) notes.push_back(span_note);
   j["notes"] = notes;
   j["dem"] = r.dem.to_json();
