@@ -93,6 +93,11 @@ CalibrationSettings read_calibration(const Table& root) {
     cf.sensitivity_levels = f.number_array("sensitivity_levels", positive);
     if (cf.sensitivity_levels.empty()) f.fail("sensitivity_levels", "needs at least one level");
     cf.sensitivity_base = f.number("sensitivity_base", positive);
+    if (f.has("paper_end_E_GPa")) {
+      cf.paper_end_E_GPa = f.number_array("paper_end_E_GPa", positive);
+      if (cf.paper_end_E_GPa.size() != 2)
+        f.fail("paper_end_E_GPa", "needs two values: the modulus at the lowest and at the highest sensitivity level");
+    }
     cf.log_axis = f.boolean_or("log_axis", false);
     f.finish();
     s.factors.push_back(cf);

@@ -42,6 +42,7 @@ struct CalibrationFactor {
   std::string si_key;     // key of the SI value in a run's parameters: disk_radius_m, ...
   double low = 0, high = 0;                 // BBD levels -1 and +1 (Table 3)
   std::vector<double> sensitivity_levels;   // Table 2
+  std::vector<double> paper_end_E_GPa;      // section 3.2: the paper's E at the lowest and highest level (or none)
   double sensitivity_base = 0;              // value while another factor is swept (Table 2 "conditions")
   bool log_axis = false;                    // Fig. 5b, 5c
   std::string column() const { return symbol + "_" + unit; }  // R_b_mm

@@ -249,12 +249,9 @@ nlohmann::json run_sensitivity(const PipelineOptions& o) {
     PlotSeries quoted;
     quoted.label = "paper, section 3.2 (end values)";
     quoted.style = "points";
-    const double lo_level = fac.sensitivity_levels.front(), hi_level = fac.sensitivity_levels.back();
-    if (fac.parameter == "disk_radius_mm" && lo_level == 1 && hi_level == 10) quoted.y = {0.0107, 0.6912};
-    if (fac.parameter == "normal_stiffness_per_area_N_per_m3" && lo_level == 1e6 && hi_level == 1e10) quoted.y = {0.0819, 4.6593};
-    if (fac.parameter == "shear_stiffness_per_area_N_per_m3" && lo_level == 1e6 && hi_level == 1e10) quoted.y = {0.1848, 3.1294};
-    if (!quoted.y.empty()) {
-      quoted.x = {lo_level, hi_level};
+    if (!fac.paper_end_E_GPa.empty()) {  // [[calibration.factor]] paper_end_E_GPa
+      quoted.y = fac.paper_end_E_GPa;
+      quoted.x = {fac.sensitivity_levels.front(), fac.sensitivity_levels.back()};
       p.series.push_back(quoted);
     }
     write_plot(stem + ".svg", p);

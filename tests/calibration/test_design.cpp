@@ -94,3 +94,30 @@ TEST(CalibrationSection, BadInputNamesFileLineAndKey) {
                             "low = 1.0\nhigh = 2.0\nsensitivity_levels = [1.0]\nsensitivity_base = 1.0\n";
   EXPECT_THROW(read_calibration(straw::CaseFile::parse(extra, "c.toml")->root()), straw::InputError);
 }
+
+TEST(CalibrationSection, PaperValuesComeFromTheCaseFile) {
+  const std::string factor =
+      "[[calibration.factor]]\nparameter = \"disk_radius_mm\"\nlow = 1.0\nhigh = 10.0\n"
+      "sensitivity_levels = [1.0, 10.0]\nsensitivity_base = 5.0\n";
+  const std::string paper = "[calibration.paper]\ndisk_radius_mm = 2.11\nsimulated_E_GPa = 1.8548\n";
+  const auto s = read_calibration(straw::CaseFile::parse("[calibration]\n" + paper + factor, "c.toml")->root());
+  ASSERT_TRUE(s.paper.has_value());
+  EXPECT_EQ(s.paper->actual, (std::vector<double>{2.11}));
+  EXPECT_EQ(s.paper->simulated_E_GPa, 1.8548);
+  EXPECT_TRUE(s.factors[0].paper_end_E_GPa.empty());
+  const auto none = read_calibration(straw::CaseFile::parse("[calibration]\n" + factor, "c.toml")->root());
+  EXPECT_FALSE(none.paper.has_value()) << "no paper point is made up";
+  // The paper's point needs every factor's value; nearest-paper needs the point; end values come in pairs.
+  EXPECT_THROW(read_calibration(straw::CaseFile::parse(
+                   "[calibration]\n[calibration.paper]\nsimulated_E_GPa = 1.8548\n" + factor, "c.toml")->root()),
+               straw::InputError);
+  EXPECT_THROW(read_calibration(
+                   straw::CaseFile::parse("[calibration]\npick_rule = \"nearest-paper\"\n" + factor, "c.toml")->root()),
+               straw::InputError);
+  EXPECT_THROW(read_calibration(straw::CaseFile::parse(
+                   "[calibration]\n" + factor + "paper_end_E_GPa = [0.0107, 0.6912, 1.0]\n", "c.toml")->root()),
+               straw::InputError);
+  const auto ends = read_calibration(
+      straw::CaseFile::parse("[calibration]\n" + factor + "paper_end_E_GPa = [0.0107, 0.6912]\n", "c.toml")->root());
+  EXPECT_EQ(ends.factors[0].paper_end_E_GPa, (std::vector<double>{0.0107, 0.6912}));
+}
