@@ -13,6 +13,8 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "cases/src/case_file.h"
 #include "cases/src/format.h"
@@ -748,30 +750,10 @@ double box_cox_ss(double lambda, const BoxCoxData& d) {
 }
 }  // namespace
 
-BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFactor> factors) {
-  // The same checks as the fit (rank, domain), on the untransformed model.
-  Transform ln;
-  ln.kind = Transform::Kind::ln;
-  ln.shift = shift;
-  const ResponseSurfaceFit base = fit_quadratic(table, ln, factors);
-  if (base.df_residual <= 0) throw DesignError("Box-Cox needs residual degrees of freedom (runs > model terms)");
+namespace {
 
-  BoxCoxData d;
-  d.X = base.terms.model_matrix(
-      [&] {
-        Eigen::MatrixXd c(table.actual.rows(), table.actual.cols());
-        for (Eigen::Index i = 0; i < c.rows(); ++i) c.row(i) = base.coded_of(table.actual.row(i).transpose()).transpose();
-        return c;
-      }());
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(d.X);
-  d.qr = &qr;
-  d.w = (table.response.array() + shift).matrix();
-  d.log_gm = d.w.array().log().mean();
-
-  BoxCoxResult r;
-  r.shift = shift;
-  r.transform_advised = base.max_over_min > 10;
-  const int n = base.n, df = base.df_residual;
+/// The profile over the grid lambda = -3, -2.99, .., 3 (ln SS, log-likelihood), and its minimum.
+std::pair<double, double> box_cox_grid(BoxCoxResult& r, const BoxCoxData& d, int n) {
   double best = 1, best_ss = std::numeric_limits<double>::infinity();
   for (int i = -300; i <= 300; ++i) {
     const double lambda = i * 0.01;
@@ -785,8 +767,11 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
     }
   }
   if (!(best_ss > 0)) throw DesignError("Box-Cox: the model fits exactly (zero residual); no lambda can be chosen");
+  return {best, best_ss};
+}
 
-  // Refine the minimum with GSL's Brent minimiser inside the grid bracket.
+/// Refine the minimum with GSL's Brent minimiser inside the grid bracket.
+std::pair<double, double> refine_box_cox_minimum(BoxCoxData& d, double best, double best_ss) {
   gsl_set_error_handler_off();
   auto fn = [](double x, void* p) { return std::log(box_cox_ss(x, *static_cast<BoxCoxData*>(p))); };
   gsl_function F{fn, &d};
@@ -805,10 +790,11 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
     }
     gsl_min_fminimizer_free(m);
   }
-  r.lambda_best = best;
-  r.ln_ss_min = std::log(best_ss);
+  return {best, best_ss};
+}
 
-  // 95 % interval: lambdas whose SS stays below SS* = SS_min (1 + t^2_{0.025,df} / df).
+/// 95 % interval: lambdas whose SS stays below SS* = SS_min (1 + t^2_{0.025,df} / df).
+std::pair<double, double> box_cox_interval(BoxCoxData& d, double best, double best_ss, int df) {
   const double t = gsl_cdf_tdist_Pinv(0.975, df);
   const double ln_star = std::log(best_ss * (1 + t * t / df));
   struct Cross {
@@ -834,10 +820,11 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
     gsl_root_fsolver_free(s);
     return x;
   };
-  r.lambda_ci_low = root(-3.0, best, -3.0);
-  r.lambda_ci_high = root(best, 3.0, 3.0);
+  return {root(-3.0, best, -3.0), root(best, 3.0, 3.0)};
+}
 
-  // Recommend the standard power nearest to the optimum inside the interval; none if 1 is inside.
+/// Recommend the standard power nearest to the optimum inside the interval; none if 1 is inside.
+void recommend_power(BoxCoxResult& r, double best) {
   const std::vector<double> standard = {-3, -2, -1, -0.5, 0, 0.5, 1, 2, 3};
   if (r.lambda_ci_low <= 1 && 1 <= r.lambda_ci_high) {
     r.recommended = "none";
@@ -853,6 +840,41 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
                     : pick == 0.5 ? "sqrt"
                                   : "power:" + format_significant(pick, 4, Sign::always).substr(pick >= 0 ? 1 : 0);
   }
+}
+
+}  // namespace
+
+BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFactor> factors) {
+  // The same checks as the fit (rank, domain), on the untransformed model.
+  Transform ln;
+  ln.kind = Transform::Kind::ln;
+  ln.shift = shift;
+  const ResponseSurfaceFit base = fit_quadratic(table, ln, factors);
+  if (base.df_residual <= 0) throw DesignError("Box-Cox needs residual degrees of freedom (runs > model terms)");
+
+  BoxCoxData d;
+  d.X = base.terms.model_matrix([&] {
+    Eigen::MatrixXd c(table.actual.rows(), table.actual.cols());
+    for (Eigen::Index i = 0; i < c.rows(); ++i) c.row(i) = base.coded_of(table.actual.row(i).transpose()).transpose();
+    return c;
+  }());
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(d.X);
+  d.qr = &qr;
+  d.w = (table.response.array() + shift).matrix();
+  d.log_gm = d.w.array().log().mean();
+
+  BoxCoxResult r;
+  r.shift = shift;
+  r.transform_advised = base.max_over_min > 10;
+  const int n = base.n, df = base.df_residual;
+  auto [best, best_ss] = box_cox_grid(r, d, n);
+  std::tie(best, best_ss) = refine_box_cox_minimum(d, best, best_ss);
+  r.lambda_best = best;
+  r.ln_ss_min = std::log(best_ss);
+
+  std::tie(r.lambda_ci_low, r.lambda_ci_high) = box_cox_interval(d, best, best_ss, df);
+
+  recommend_power(r, best);
   return r;
 }
 
