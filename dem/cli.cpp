@@ -1,14 +1,15 @@
 // `straw dem CASE.toml --out DIR`: one virtual three-point bending test.
 // `straw bench dem`: steps/s and bond updates/s of the clumped straw and the fully bonded wall.
-#include "cli.h"
+#include "dem/cli.h"
 
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <iostream>
 
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "cases/src/format.h"
+#include "dem/straw_model.h"
 #include "dem/rig/three_point_bending.h"
 
 namespace straw::dem {
@@ -43,11 +44,6 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
 }
 
 /// CPU time of this thread: the machine is shared, wall time would measure the neighbours too.
-std::string fmt_rate(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
 
 double thread_cpu_s() {
   timespec ts;
@@ -99,9 +95,7 @@ void bench(const std::string& path, long steps, bool full) {
               "bond upd/s", "interface upd/s", "dt_s");
   for (Topology t : {Topology::axis, Topology::contact, Topology::fully_bonded}) {
     DemBendingCase c = base;
-    auto m = std::make_shared<StrawModel>(*base.model);
-    m->topology = t;
-    c.model = m;
+    c.model.topology = t;
     for (const char* evaluation : {"per_bond", "interface"}) {
       const BenchLine b = bench_steps(with_bond_evaluation(c, evaluation), t == Topology::fully_bonded ? steps / 10 : steps);
       const double rate = b.steps / b.seconds;
@@ -109,7 +103,7 @@ void bench(const std::string& path, long steps, bool full) {
       // (what it replaces: bonds x steps), the rest bond by bond.
       std::printf("  %-13s %-10s %7ld %10ld %11.4g %14.4g %16s %10.3g\n", to_string(t).c_str(), evaluation, b.bonds,
                   b.interfaces, rate, b.bonds * rate,
-                  b.interfaces > 0 ? fmt_rate(b.interfaces * rate).c_str() : "-", b.dt);
+                  b.interfaces > 0 ? format_significant(b.interfaces * rate, 4).c_str() : "-", b.dt);
     }
   }
   std::printf("\ncomplete runs of the case as written (no output files):\n");

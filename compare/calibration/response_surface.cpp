@@ -1,4 +1,4 @@
-#include "response_surface.h"
+#include "compare/calibration/response_surface.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
@@ -13,25 +13,13 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
+#include "cases/src/format.h"
 
 namespace straw::calibration {
-
-namespace {
-
-std::string fmt(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-std::string sci(double v, int digits = 5) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%+.*g", digits, v);
-  return b;
-}
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Transform
@@ -87,8 +75,7 @@ bool Transform::defined_at(double y) const {
 }
 
 double Transform::apply(double y) const {
-  if (!defined_at(y))
-    throw std::domain_error(describe("y") + " is not defined at y = " + fmt(y, 6));
+  if (!defined_at(y)) throw std::domain_error(describe("y") + " is not defined at y = " + format_fixed(y, 6));
   const double w = y + shift;
   switch (kind) {
     case Kind::none: return w;
@@ -113,13 +100,13 @@ double Transform::inverse(double yt) const {
 
 std::string Transform::describe(const std::string& response) const {
   std::string arg = response;
-  if (shift != 0) arg += (shift > 0 ? " + " : " - ") + sci(std::fabs(shift), 6).substr(1);
+  if (shift != 0) arg += (shift > 0 ? " + " : " - ") + format_significant(std::fabs(shift), 6, Sign::always).substr(1);
   switch (kind) {
     case Kind::none: return shift == 0 ? response : "(" + arg + ")";
     case Kind::sqrt: return "sqrt(" + arg + ")";
     case Kind::ln: return "ln(" + arg + ")";
     case Kind::log10: return "log10(" + arg + ")";
-    case Kind::power: return "(" + arg + ")^" + sci(lambda, 6).substr(lambda >= 0 ? 1 : 0);
+    case Kind::power: return "(" + arg + ")^" + format_significant(lambda, 6, Sign::always).substr(lambda >= 0 ? 1 : 0);
   }
   return arg;
 }
@@ -130,7 +117,7 @@ std::string Transform::name() const {
     case Kind::sqrt: return "sqrt";
     case Kind::ln: return "log";
     case Kind::log10: return "log10";
-    case Kind::power: return "power:" + sci(lambda, 6).substr(lambda >= 0 ? 1 : 0);
+    case Kind::power: return "power:" + format_significant(lambda, 6, Sign::always).substr(lambda >= 0 ? 1 : 0);
   }
   return "none";
 }
@@ -172,7 +159,7 @@ nlohmann::json MaybeValue::to_json() const {
   return nlohmann::json{{"value", nullptr}, {"why_not", why_not}};
 }
 
-std::string MaybeValue::text(int decimals) const { return value ? fmt(*value, decimals) : "n/a"; }
+std::string MaybeValue::text(int decimals) const { return value ? format_fixed(*value, decimals) : "n/a"; }
 
 namespace {
 
@@ -235,7 +222,7 @@ void check_rank(const Eigen::MatrixXd& X, const std::vector<std::string>& labels
     bool any = false;
     for (std::size_t m = 0; m < kept.size(); ++m)
       if (std::fabs(a(m)) > 1e-8) {
-        msg << " " << (any ? (a(m) > 0 ? "+ " : "- ") : (a(m) > 0 ? "" : "-")) << fmt(std::fabs(a(m)), 4)
+        msg << " " << (any ? (a(m) > 0 ? "+ " : "- ") : (a(m) > 0 ? "" : "-")) << format_fixed(std::fabs(a(m)), 4)
             << " " << labels[kept[m]];
         any = true;
       }
@@ -251,8 +238,9 @@ std::vector<CodedFactor> coding_from_table(const DesignTable& t) {
   for (Eigen::Index c = 0; c < t.actual.cols(); ++c) {
     const double lo = t.actual.col(c).minCoeff(), hi = t.actual.col(c).maxCoeff();
     if (!(hi > lo))
-      throw DesignError("factor " + t.factor_names[c] + " has the same value (" + sci(lo) +
-                        ") in every run of " + t.source + ": it cannot be coded and has no effect to estimate");
+      throw DesignError("factor " + t.factor_names[c] + " has the same value (" +
+                        format_significant(lo, 5, Sign::always) + ") in every run of " + t.source +
+                        ": it cannot be coded and has no effect to estimate");
     f.push_back({t.factor_names[c], lo, hi});
   }
   return f;
@@ -271,7 +259,7 @@ Eigen::VectorXd transformed(const DesignTable& t, const Transform& tr) {
     if (!tr.defined_at(t.response(i)))
       throw InputError(t.source, t.lines.empty() ? 0 : t.lines[i], t.response_name,
                        "run " + t.run_ids[i] + ": " + tr.describe(t.response_name) + " is not defined at " +
-                           t.response_name + " = " + fmt(t.response(i), 6) +
+                           t.response_name + " = " + format_fixed(t.response(i), 6) +
                            " (choose a larger --shift or another transform)");
     y(i) = tr.apply(t.response(i));
   }
@@ -296,52 +284,11 @@ AnovaRow make_row(std::string source, double ss, int df, std::optional<double> m
   return r;
 }
 
-}  // namespace
+// ---- fit_quadratic's parts, in the order it calls them (each fills its part of the fit) ----
 
-ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& transform,
-                                 std::vector<CodedFactor> factors) {
-  const int n = static_cast<int>(table.response.size());
-  const int k = static_cast<int>(table.factor_names.size());
-  if (k < 1) throw DesignError(table.source + ": the table has no factor columns");
-  if (table.actual.rows() != n || table.actual.cols() != k)
-    throw std::invalid_argument("fit_quadratic: inconsistent design table");
-
-  ResponseSurfaceFit fit;
-  fit.factors = factors.empty() ? coding_from_table(table) : std::move(factors);
-  fit.response_name = table.response_name;
-  fit.transform = transform;
-  fit.terms = QuadraticTerms::full(table.factor_names);
-  fit.n = n;
-  fit.p = static_cast<int>(fit.terms.terms.size());
-  const int p = fit.p;
-
-  const Eigen::MatrixXd coded = code(table, fit.factors);
-  const Eigen::MatrixXd X = fit.terms.model_matrix(coded);
-  const auto labels = term_labels(fit.terms, false);
-  check_rank(X, labels, n);
-
-  const Eigen::VectorXd y = transformed(table, transform);
-  fit.transformed_response = y;
-  fit.mean = y.mean();
-  {
-    const double mn = table.response.minCoeff(), mx = table.response.maxCoeff();
-    fit.max_over_min = mn > 0 ? mx / mn : std::numeric_limits<double>::infinity();
-  }
-
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-  fit.coefficients_coded = qr.solve(y);
-  fit.fitted = X * fit.coefficients_coded;
-  fit.residuals = y - fit.fitted;
-  fit.ss_residual = fit.residuals.squaredNorm();
-  fit.ss_total = (y.array() - fit.mean).square().sum();
-  fit.ss_model = fit.ss_total - fit.ss_residual;
-  fit.df_residual = n - p;
-
-  // Leverages h_ii: squared row norms of the thin Q of the QR (the hat matrix is Q Q^T).
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, p);
-  fit.leverage = Q.rowwise().squaredNorm();
-
-  // Replicates (identical coded settings) give the pure error.
+/// Replicates (identical coded settings) give the pure error.
+void add_pure_error(ResponseSurfaceFit& fit, const Eigen::MatrixXd& coded, const Eigen::VectorXd& y) {
+  const int n = fit.n, k = static_cast<int>(coded.cols());
   std::map<std::vector<long long>, std::vector<int>> groups;
   for (int i = 0; i < n; ++i) {
     std::vector<long long> key;
@@ -356,7 +303,17 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
     for (int i : members) fit.ss_pure_error += (y(i) - m) * (y(i) - m);
     fit.df_pure_error += static_cast<int>(members.size()) - 1;
   }
+}
 
+/// Whether the residual supports F tests (and why not), noted in the fit.
+struct ResidualTest {
+  bool has_df = false;  // residual degrees of freedom left
+  bool zero = false;    // the model interpolates the data
+  double tiny = 0;      // what counts as a zero sum of squares
+  std::optional<double> mean_square;
+  std::string why_no_F;
+};
+ResidualTest residual_test(ResponseSurfaceFit& fit) {
   const bool has_residual_df = fit.df_residual > 0;
   const double tiny = 1e-14 * std::max(fit.ss_total, 1e-300);
   const bool residual_zero = fit.ss_residual <= tiny;
@@ -367,9 +324,16 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
                                           : "";
   if (!has_residual_df) fit.notes.push_back("runs = model terms: no residual, no F tests, no Adeq Precision");
   if (has_residual_df && residual_zero) fit.notes.push_back("residual sum of squares is zero: F tests undefined");
+  return {has_residual_df, residual_zero, tiny, ms_res, why_no_F};
+}
 
-  // ANOVA.  Partial (Type III) SS: the increase of the residual when the term alone is dropped,
-  // which is what Design-Expert prints by default; sequential (Type I): in term order.
+/// ANOVA.  Partial (Type III) SS: the increase of the residual when the term alone is dropped,
+/// which is what Design-Expert prints by default; sequential (Type I): in term order.
+void add_anova(ResponseSurfaceFit& fit, const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const ResidualTest& rt) {
+  const int n = fit.n, p = fit.p;
+  const double tiny = rt.tiny;
+  const std::optional<double>& ms_res = rt.mean_square;
+  const std::string& why_no_F = rt.why_no_F;
   auto model_row = make_row("Model", fit.ss_model, p - 1, ms_res, fit.df_residual, why_no_F);
   fit.anova_partial.push_back(model_row);
   fit.anova_sequential.push_back(model_row);
@@ -424,8 +388,14 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
     fit.anova_partial.push_back(r);
     fit.anova_sequential.push_back(r);
   }
+}
 
-  // Fit statistics (Stat-Ease definitions).
+/// Fit statistics (Stat-Ease definitions). PRESS needs the leverages.
+void add_fit_statistics(ResponseSurfaceFit& fit, const DesignTable& table, const ResidualTest& rt) {
+  const int n = fit.n, p = fit.p;
+  const bool has_residual_df = rt.has_df, residual_zero = rt.zero;
+  const std::optional<double>& ms_res = rt.mean_square;
+  const std::string& why_no_F = rt.why_no_F;
   if (fit.ss_total <= 0) throw DesignError(table.source + ": the response is the same in every run; nothing to fit");
   fit.r_squared = 1.0 - fit.ss_residual / fit.ss_total;
   if (has_residual_df) {
@@ -463,8 +433,14 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
       fit.pred_r_squared = MaybeValue::of(1.0 - press / fit.ss_total);
     }
   }
+}
 
-  // Coefficient standard errors and 95 % intervals: cov(beta) = s^2 (X'X)^-1.
+/// Coefficient standard errors and 95 % intervals: cov(beta) = s^2 (X'X)^-1.
+void add_coefficient_intervals(ResponseSurfaceFit& fit, const Eigen::MatrixXd& X, const ResidualTest& rt) {
+  const int p = fit.p;
+  const bool has_residual_df = rt.has_df;
+  const std::optional<double>& ms_res = rt.mean_square;
+  const std::string& why_no_F = rt.why_no_F;
   const Eigen::MatrixXd XtXi = (X.transpose() * X).ldlt().solve(Eigen::MatrixXd::Identity(p, p));
   fit.xtx_inverse = XtXi;
   for (int t = 0; t < p; ++t) {
@@ -480,60 +456,117 @@ ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& tran
       fit.ci_high.push_back(MaybeValue::none(why_no_F));
     }
   }
-  // Variance inflation factors of the non-intercept terms: VIF_j = 1 / (1 - R_j^2).
-  {
-    Eigen::MatrixXd Xc = X.rightCols(p - 1);
-    Xc.rowwise() -= Xc.colwise().mean();
-    const Eigen::MatrixXd C = Xc.transpose() * Xc;
-    const Eigen::MatrixXd Ci = C.ldlt().solve(Eigen::MatrixXd::Identity(p - 1, p - 1));
-    double worst = 0;
-    for (int j = 0; j < p - 1; ++j) {
-      fit.vif.push_back(C(j, j) * Ci(j, j));
-      worst = std::max(worst, fit.vif.back());
+}
+
+/// Variance inflation factors of the non-intercept terms: VIF_j = 1 / (1 - R_j^2).
+void add_variance_inflation(ResponseSurfaceFit& fit, const Eigen::MatrixXd& X) {
+  const int p = fit.p;
+  Eigen::MatrixXd Xc = X.rightCols(p - 1);
+  Xc.rowwise() -= Xc.colwise().mean();
+  const Eigen::MatrixXd C = Xc.transpose() * Xc;
+  const Eigen::MatrixXd Ci = C.ldlt().solve(Eigen::MatrixXd::Identity(p - 1, p - 1));
+  double worst = 0;
+  for (int j = 0; j < p - 1; ++j) {
+    fit.vif.push_back(C(j, j) * Ci(j, j));
+    worst = std::max(worst, fit.vif.back());
+  }
+  if (worst > 1e3)
+    fit.notes.push_back("nearly collinear terms: largest variance inflation factor " + format_fixed(worst, 1) +
+                        " (coefficients are poorly determined)");
+}
+
+/// Eq. 9 in actual units: substitute X_i = (x_i - m_i) / h_i and collect powers of x.
+void add_actual_coefficients(ResponseSurfaceFit& fit, int k) {
+  const int p = fit.p;
+  std::vector<double> a(p, 0.0);
+  std::vector<double> m(k), h(k);
+  for (int i = 0; i < k; ++i) {
+    m[i] = fit.factors[i].centre();
+    h[i] = fit.factors[i].half_range();
+  }
+  auto index_of = [&](int i, int j) {
+    for (int t = 0; t < p; ++t)
+      if (fit.terms.terms[t].i == i && fit.terms.terms[t].j == j) return t;
+    return -1;
+  };
+  const auto& b = fit.coefficients_coded;
+  for (int t = 0; t < p; ++t) {
+    const auto& term = fit.terms.terms[t];
+    if (term.i < 0) {
+      a[t] += b(t);
+    } else if (term.j < 0) {
+      const int i = term.i;
+      a[t] += b(t) / h[i];
+      a[0] -= b(t) * m[i] / h[i];
+    } else if (term.i == term.j) {
+      const int i = term.i;
+      a[t] += b(t) / (h[i] * h[i]);
+      a[index_of(i, -1)] -= 2 * b(t) * m[i] / (h[i] * h[i]);
+      a[0] += b(t) * m[i] * m[i] / (h[i] * h[i]);
+    } else {
+      const int i = term.i, j = term.j;
+      const double s = b(t) / (h[i] * h[j]);
+      a[t] += s;
+      a[index_of(i, -1)] -= s * m[j];
+      a[index_of(j, -1)] -= s * m[i];
+      a[0] += s * m[i] * m[j];
     }
-    if (worst > 1e3)
-      fit.notes.push_back("nearly collinear terms: largest variance inflation factor " + fmt(worst, 1) +
-                          " (coefficients are poorly determined)");
+  }
+  fit.coefficients_actual = a;
+}
+
+}  // namespace
+
+ResponseSurfaceFit fit_quadratic(const DesignTable& table, const Transform& transform,
+                                 std::vector<CodedFactor> factors) {
+  const int n = static_cast<int>(table.response.size());
+  const int k = static_cast<int>(table.factor_names.size());
+  if (k < 1) throw DesignError(table.source + ": the table has no factor columns");
+  if (table.actual.rows() != n || table.actual.cols() != k)
+    throw std::invalid_argument("fit_quadratic: inconsistent design table");
+
+  ResponseSurfaceFit fit;
+  fit.factors = factors.empty() ? coding_from_table(table) : std::move(factors);
+  fit.response_name = table.response_name;
+  fit.transform = transform;
+  fit.terms = QuadraticTerms::full(table.factor_names);
+  fit.n = n;
+  fit.p = static_cast<int>(fit.terms.terms.size());
+  const int p = fit.p;
+
+  const Eigen::MatrixXd coded = code(table, fit.factors);
+  const Eigen::MatrixXd X = fit.terms.model_matrix(coded);
+  const auto labels = term_labels(fit.terms, false);
+  check_rank(X, labels, n);
+
+  const Eigen::VectorXd y = transformed(table, transform);
+  fit.transformed_response = y;
+  fit.mean = y.mean();
+  {
+    const double mn = table.response.minCoeff(), mx = table.response.maxCoeff();
+    fit.max_over_min = mn > 0 ? mx / mn : std::numeric_limits<double>::infinity();
   }
 
-  // Eq. 9 in actual units: substitute X_i = (x_i - m_i) / h_i and collect powers of x.
-  {
-    std::vector<double> a(p, 0.0);
-    std::vector<double> m(k), h(k);
-    for (int i = 0; i < k; ++i) {
-      m[i] = fit.factors[i].centre();
-      h[i] = fit.factors[i].half_range();
-    }
-    auto index_of = [&](int i, int j) {
-      for (int t = 0; t < p; ++t)
-        if (fit.terms.terms[t].i == i && fit.terms.terms[t].j == j) return t;
-      return -1;
-    };
-    const auto& b = fit.coefficients_coded;
-    for (int t = 0; t < p; ++t) {
-      const auto& term = fit.terms.terms[t];
-      if (term.i < 0) {
-        a[t] += b(t);
-      } else if (term.j < 0) {
-        const int i = term.i;
-        a[t] += b(t) / h[i];
-        a[0] -= b(t) * m[i] / h[i];
-      } else if (term.i == term.j) {
-        const int i = term.i;
-        a[t] += b(t) / (h[i] * h[i]);
-        a[index_of(i, -1)] -= 2 * b(t) * m[i] / (h[i] * h[i]);
-        a[0] += b(t) * m[i] * m[i] / (h[i] * h[i]);
-      } else {
-        const int i = term.i, j = term.j;
-        const double s = b(t) / (h[i] * h[j]);
-        a[t] += s;
-        a[index_of(i, -1)] -= s * m[j];
-        a[index_of(j, -1)] -= s * m[i];
-        a[0] += s * m[i] * m[j];
-      }
-    }
-    fit.coefficients_actual = a;
-  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  fit.coefficients_coded = qr.solve(y);
+  fit.fitted = X * fit.coefficients_coded;
+  fit.residuals = y - fit.fitted;
+  fit.ss_residual = fit.residuals.squaredNorm();
+  fit.ss_total = (y.array() - fit.mean).square().sum();
+  fit.ss_model = fit.ss_total - fit.ss_residual;
+  fit.df_residual = n - p;
+
+  // Leverages h_ii: squared row norms of the thin Q of the QR (the hat matrix is Q Q^T).
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, p);
+  fit.leverage = Q.rowwise().squaredNorm();
+
+  add_pure_error(fit, coded, y);
+  const ResidualTest rt = residual_test(fit);
+  add_anova(fit, X, y, rt);
+  add_fit_statistics(fit, table, rt);
+  add_coefficient_intervals(fit, X, rt);
+  add_variance_inflation(fit, X);
+  add_actual_coefficients(fit, k);
   return fit;
 }
 
@@ -561,12 +594,14 @@ std::string ResponseSurfaceFit::equation_coded() const {
   std::ostringstream s;
   const auto L = term_labels(terms, true);
   s << transform.describe(response_name) << " =";
-  for (int t = 0; t < p; ++t) s << " " << sci(coefficients_coded(t), 6) << (t ? " " + L[t] : "");
+  for (int t = 0; t < p; ++t)
+    s << " " << format_significant(coefficients_coded(t), 6, Sign::always) << (t ? " " + L[t] : "");
   s << "\n  where";
   for (std::size_t i = 0; i < factors.size(); ++i)
     s << (i ? "," : "") << " " << static_cast<char>('A' + i) << " = coded " << factors[i].name << " (2 ("
-      << factors[i].name << " - " << sci(factors[i].centre(), 6).substr(factors[i].centre() >= 0 ? 1 : 0)
-      << ") / " << sci(factors[i].high - factors[i].low, 6).substr(1) << ")";
+      << factors[i].name << " - "
+      << format_significant(factors[i].centre(), 6, Sign::always).substr(factors[i].centre() >= 0 ? 1 : 0) << ") / "
+      << format_significant(factors[i].high - factors[i].low, 6, Sign::always).substr(1) << ")";
   return s.str();
 }
 
@@ -574,7 +609,7 @@ std::string ResponseSurfaceFit::equation_actual() const {
   std::ostringstream s;
   s << transform.describe(response_name) << " =";
   for (int t = 0; t < p; ++t)
-    s << " " << sci(coefficients_actual[t], 6) << (t ? " " + terms.terms[t].label : "");
+    s << " " << format_significant(coefficients_actual[t], 6, Sign::always) << (t ? " " + terms.terms[t].label : "");
   return s.str();
 }
 
@@ -654,20 +689,21 @@ std::string ResponseSurfaceFit::report() const {
                   r.df, r.mean_square.text(4).c_str(), r.F.text(2).c_str(), r.p.text(4).c_str());
     s << line;
   }
-  s << "\nR^2 " << fmt(r_squared, 4) << "   adj R^2 " << adj_r_squared.text(4) << "   pred R^2 "
+  s << "\nR^2 " << format_fixed(r_squared, 4) << "   adj R^2 " << adj_r_squared.text(4) << "   pred R^2 "
     << pred_r_squared.text(4) << "   PRESS " << press.text(4) << "\nAdeq Precision " << adeq_precision.text(4)
-    << "   Std dev " << std_dev.text(4) << "   Mean " << fmt(mean, 4) << "   C.V. % " << cv_percent.text(2)
+    << "   Std dev " << std_dev.text(4) << "   Mean " << format_fixed(mean, 4) << "   C.V. % " << cv_percent.text(2)
     << "\n";
   if (std::isfinite(max_over_min))
-    s << "max/min of " << response_name << " = " << fmt(max_over_min, 2)
+    s << "max/min of " << response_name << " = " << format_fixed(max_over_min, 2)
       << (max_over_min > 10 ? " (> 10: a transform is worth considering, see Box-Cox)" : "") << "\n";
   s << "\nCoefficients (coded)           estimate       95% CI low      95% CI high    VIF\n";
   const auto L = term_labels(terms, true);
   for (int t = 0; t < p; ++t) {
-    std::snprintf(line, sizeof line, "  %-26s %14.6g %16s %16s %6s\n", (L[t] + " " + (t ? terms.terms[t].label : "")).c_str(),
-                  coefficients_coded(t), ci_low[t].value ? sci(*ci_low[t].value, 6).c_str() : "n/a",
-                  ci_high[t].value ? sci(*ci_high[t].value, 6).c_str() : "n/a",
-                  t ? fmt(vif[t - 1], 2).c_str() : "");
+    std::snprintf(line, sizeof line, "  %-26s %14.6g %16s %16s %6s\n",
+                  (L[t] + " " + (t ? terms.terms[t].label : "")).c_str(), coefficients_coded(t),
+                  ci_low[t].value ? format_significant(*ci_low[t].value, 6, Sign::always).c_str() : "n/a",
+                  ci_high[t].value ? format_significant(*ci_high[t].value, 6, Sign::always).c_str() : "n/a",
+                  t ? format_fixed(vif[t - 1], 2).c_str() : "");
     s << line;
   }
   s << "\nFinal equation in coded factors:\n  " << equation_coded() << "\n";
@@ -714,30 +750,10 @@ double box_cox_ss(double lambda, const BoxCoxData& d) {
 }
 }  // namespace
 
-BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFactor> factors) {
-  // The same checks as the fit (rank, domain), on the untransformed model.
-  Transform ln;
-  ln.kind = Transform::Kind::ln;
-  ln.shift = shift;
-  const ResponseSurfaceFit base = fit_quadratic(table, ln, factors);
-  if (base.df_residual <= 0) throw DesignError("Box-Cox needs residual degrees of freedom (runs > model terms)");
+namespace {
 
-  BoxCoxData d;
-  d.X = base.terms.model_matrix(
-      [&] {
-        Eigen::MatrixXd c(table.actual.rows(), table.actual.cols());
-        for (Eigen::Index i = 0; i < c.rows(); ++i) c.row(i) = base.coded_of(table.actual.row(i).transpose()).transpose();
-        return c;
-      }());
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(d.X);
-  d.qr = &qr;
-  d.w = (table.response.array() + shift).matrix();
-  d.log_gm = d.w.array().log().mean();
-
-  BoxCoxResult r;
-  r.shift = shift;
-  r.transform_advised = base.max_over_min > 10;
-  const int n = base.n, df = base.df_residual;
+/// The profile over the grid lambda = -3, -2.99, .., 3 (ln SS, log-likelihood), and its minimum.
+std::pair<double, double> box_cox_grid(BoxCoxResult& r, const BoxCoxData& d, int n) {
   double best = 1, best_ss = std::numeric_limits<double>::infinity();
   for (int i = -300; i <= 300; ++i) {
     const double lambda = i * 0.01;
@@ -751,8 +767,11 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
     }
   }
   if (!(best_ss > 0)) throw DesignError("Box-Cox: the model fits exactly (zero residual); no lambda can be chosen");
+  return {best, best_ss};
+}
 
-  // Refine the minimum with GSL's Brent minimiser inside the grid bracket.
+/// Refine the minimum with GSL's Brent minimiser inside the grid bracket.
+std::pair<double, double> refine_box_cox_minimum(BoxCoxData& d, double best, double best_ss) {
   gsl_set_error_handler_off();
   auto fn = [](double x, void* p) { return std::log(box_cox_ss(x, *static_cast<BoxCoxData*>(p))); };
   gsl_function F{fn, &d};
@@ -771,10 +790,11 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
     }
     gsl_min_fminimizer_free(m);
   }
-  r.lambda_best = best;
-  r.ln_ss_min = std::log(best_ss);
+  return {best, best_ss};
+}
 
-  // 95 % interval: lambdas whose SS stays below SS* = SS_min (1 + t^2_{0.025,df} / df).
+/// 95 % interval: lambdas whose SS stays below SS* = SS_min (1 + t^2_{0.025,df} / df).
+std::pair<double, double> box_cox_interval(BoxCoxData& d, double best, double best_ss, int df) {
   const double t = gsl_cdf_tdist_Pinv(0.975, df);
   const double ln_star = std::log(best_ss * (1 + t * t / df));
   struct Cross {
@@ -800,10 +820,11 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
     gsl_root_fsolver_free(s);
     return x;
   };
-  r.lambda_ci_low = root(-3.0, best, -3.0);
-  r.lambda_ci_high = root(best, 3.0, 3.0);
+  return {root(-3.0, best, -3.0), root(best, 3.0, 3.0)};
+}
 
-  // Recommend the standard power nearest to the optimum inside the interval; none if 1 is inside.
+/// Recommend the standard power nearest to the optimum inside the interval; none if 1 is inside.
+void recommend_power(BoxCoxResult& r, double best) {
   const std::vector<double> standard = {-3, -2, -1, -0.5, 0, 0.5, 1, 2, 3};
   if (r.lambda_ci_low <= 1 && 1 <= r.lambda_ci_high) {
     r.recommended = "none";
@@ -815,8 +836,45 @@ BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFa
         pick = s;
     if (std::isnan(pick)) pick = std::round(best * 100) / 100;
     r.recommended_lambda = pick;
-    r.recommended = pick == 0 ? "log" : pick == 0.5 ? "sqrt" : "power:" + sci(pick, 4).substr(pick >= 0 ? 1 : 0);
+    r.recommended = pick == 0     ? "log"
+                    : pick == 0.5 ? "sqrt"
+                                  : "power:" + format_significant(pick, 4, Sign::always).substr(pick >= 0 ? 1 : 0);
   }
+}
+
+}  // namespace
+
+BoxCoxResult box_cox(const DesignTable& table, double shift, std::vector<CodedFactor> factors) {
+  // The same checks as the fit (rank, domain), on the untransformed model.
+  Transform ln;
+  ln.kind = Transform::Kind::ln;
+  ln.shift = shift;
+  const ResponseSurfaceFit base = fit_quadratic(table, ln, factors);
+  if (base.df_residual <= 0) throw DesignError("Box-Cox needs residual degrees of freedom (runs > model terms)");
+
+  BoxCoxData d;
+  d.X = base.terms.model_matrix([&] {
+    Eigen::MatrixXd c(table.actual.rows(), table.actual.cols());
+    for (Eigen::Index i = 0; i < c.rows(); ++i) c.row(i) = base.coded_of(table.actual.row(i).transpose()).transpose();
+    return c;
+  }());
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(d.X);
+  d.qr = &qr;
+  d.w = (table.response.array() + shift).matrix();
+  d.log_gm = d.w.array().log().mean();
+
+  BoxCoxResult r;
+  r.shift = shift;
+  r.transform_advised = base.max_over_min > 10;
+  const int n = base.n, df = base.df_residual;
+  auto [best, best_ss] = box_cox_grid(r, d, n);
+  std::tie(best, best_ss) = refine_box_cox_minimum(d, best, best_ss);
+  r.lambda_best = best;
+  r.ln_ss_min = std::log(best_ss);
+
+  std::tie(r.lambda_ci_low, r.lambda_ci_high) = box_cox_interval(d, best, best_ss, df);
+
+  recommend_power(r, best);
   return r;
 }
 

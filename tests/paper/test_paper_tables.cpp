@@ -14,12 +14,12 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 #include "compare/calibration/modulus_reading.h"
 #include "compare/paper/paper_tables.h"
 #include "dem/contact/hertz_mindlin.h"
-#include "dem/dem_bending_test.h"
-#include "dem/model.h"
+#include "dem/bending_run.h"
+#include "dem/straw_model.h"
 
 using namespace straw;
 using namespace straw::paper;
@@ -137,10 +137,10 @@ TEST(PaperTables, TableOneReadAsYoungsModulusSoftensTheContactsByTwoOnePlusNu) {
   EXPECT_EQ(dem::table1_moduli_name(v), "youngs_modulus");
   const auto back = dem::with_table1_moduli(v, "shear_modulus");
   // The printed 1 MPa (straw) and 10 GPa (steel) read as E: G = E / (2 (1 + nu)).
-  EXPECT_NEAR(v.model->straw.shear_modulus_Pa, 1e6 / 2.8, 1e-6);
-  EXPECT_NEAR(v.model->steel.shear_modulus_Pa, 10e9 / 2.6, 1e-3);
-  EXPECT_DOUBLE_EQ(back.model->straw.shear_modulus_Pa, 1e6);
-  EXPECT_DOUBLE_EQ(c.model->straw.shear_modulus_Pa, 1e6) << "the variant does not touch the original";
+  EXPECT_NEAR(v.model.straw.shear_modulus_Pa, 1e6 / 2.8, 1e-6);
+  EXPECT_NEAR(v.model.steel.shear_modulus_Pa, 10e9 / 2.6, 1e-3);
+  EXPECT_DOUBLE_EQ(back.model.straw.shear_modulus_Pa, 1e6);
+  EXPECT_DOUBLE_EQ(c.model.straw.shear_modulus_Pa, 1e6) << "the variant does not touch the original";
   EXPECT_THROW(dem::with_table1_moduli(c, "bulk_modulus"), std::invalid_argument);
   EXPECT_EQ(dem::table1_moduli_name(back), "shear_modulus");
 }
