@@ -128,7 +128,7 @@ void register_commands(CLI::App& app, CLI::App& bench_app) {
   static int threads = 1;
   static std::string bond_evaluation, method;
   cmd->add_option("case", case_path, "case file (TOML)")->required();
-  cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/)");
+  cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/dem.pvd: ParaView)");
   cmd->add_flag("--rig-speed", rig_speed, "load at the rig's speed ([rig] speed_mm_per_min), e.g. 10 mm/min");
   cmd->add_option("--speed-scale", speed_scale, "multiply the loading speed (rate studies)")->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", quiet, "no progress line");

@@ -1,5 +1,6 @@
 #include "vtk.h"
 
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -7,55 +8,132 @@
 
 namespace straw::dem {
 
-void write_vtk_particles(const std::string& path, const System& s) {
+namespace {
+
+// VTK XML PolyData, ASCII (https://docs.vtk.org/en/latest/design_documents/VTKFileFormats.html).
+// Every name written here is a fixed identifier, so no XML escaping is needed.
+struct PolyData {
   std::ostringstream o;
-  o << std::setprecision(9);
+  PolyData(std::size_t points, std::size_t verts, std::size_t lines) {
+    o << std::setprecision(9);
+    o << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      << "<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"" << verts << "\" NumberOfLines=\"" << lines
+      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  }
+  void open(const char* type, const char* name, int components) {
+    o << "<DataArray type=\"" << type << "\"" << (name ? std::string(" Name=\"") + name + "\"" : std::string())
+      << " NumberOfComponents=\"" << components << "\" format=\"ascii\">\n";
+  }
+  void close() { o << "</DataArray>\n"; }
+  template <class F>
+  void scalars(const char* type, const char* name, std::size_t n, F value) {
+    open(type, name, 1);
+    for (std::size_t i = 0; i < n; ++i) o << value(i) << '\n';
+    close();
+  }
+  template <class F>
+  void vectors(const char* name, std::size_t n, F value) {
+    open("Float64", name, 3);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 v = value(i);
+      o << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    }
+    close();
+  }
+  // A cell block (Verts or Lines) of n cells with k points each, the points numbered in order.
+  void cells(const char* block, std::size_t n, std::size_t k) {
+    o << "<" << block << ">\n";
+    scalars("Int64", "connectivity", n * k, [](std::size_t i) { return i; });
+    scalars("Int64", "offsets", n, [k](std::size_t i) { return (i + 1) * k; });
+    o << "</" << block << ">\n";
+  }
+  std::string finish() {
+    o << "</Piece>\n</PolyData>\n</VTKFile>\n";
+    return o.str();
+  }
+};
+
+}  // namespace
+
+void write_vtp_particles(const std::string& path, const System& s) {
   const std::size_t n = s.spheres.size();
-  o << "# vtk DataFile Version 3.0\nstraw dem particles t=" << s.time << " s\nASCII\nDATASET POLYDATA\n";
-  o << "POINTS " << n << " double\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 x = s.sphere_position(static_cast<int>(i));
-    o << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
-  }
-  o << "VERTICES " << n << ' ' << 2 * n << '\n';
-  for (std::size_t i = 0; i < n; ++i) o << "1 " << i << '\n';
-  o << "POINT_DATA " << n << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
-  for (const auto& sp : s.spheres) o << sp.radius << '\n';
-  o << "SCALARS body int 1\nLOOKUP_TABLE default\n";
-  for (const auto& sp : s.spheres) o << sp.body << '\n';
-  o << "VECTORS velocity_m_per_s double\n";
-  for (const auto& sp : s.spheres) {
+  PolyData d(n, n, 0);
+  d.o << "<PointData Scalars=\"radius_m\" Vectors=\"velocity_m_per_s\">\n";
+  d.scalars("Float64", "radius_m", n, [&](std::size_t i) { return s.spheres[i].radius; });
+  d.scalars("Int32", "body", n, [&](std::size_t i) { return s.spheres[i].body; });
+  d.vectors("velocity_m_per_s", n, [&](std::size_t i) {
+    const auto& sp = s.spheres[i];
     const auto& b = s.bodies[sp.body];
-    const Vec3 v = b.v + b.w.cross(b.rotation() * sp.local);
-    o << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-  }
-  write_file_atomic(path, o.str());
+    return Vec3(b.v + b.w.cross(b.rotation() * sp.local));
+  });
+  d.o << "</PointData>\n<Points>\n";
+  d.vectors(nullptr, n, [&](std::size_t i) { return s.sphere_position(static_cast<int>(i)); });
+  d.o << "</Points>\n";
+  d.cells("Verts", n, 1);
+  write_file_atomic(path, d.finish());
 }
 
-void write_vtk_bonds(const std::string& path, const System& s) {
-  std::ostringstream o;
-  o << std::setprecision(9);
-  const std::size_t n = s.bonds.size();
-  o << "# vtk DataFile Version 3.0\nstraw dem bonds t=" << s.time << " s\nASCII\nDATASET POLYDATA\n";
-  o << "POINTS " << 2 * n << " double\n";
+void write_vtp_bonds(const std::string& path, const System& s) {
+  const BondSet& B = s.bonds;
+  const std::size_t n = B.size();
+  std::vector<Vec3> xa(n), xb(n), axis(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& a = s.bodies[s.bonds.body_a[i]];
-    const auto& b = s.bodies[s.bonds.body_b[i]];
-    const Vec3 xa = a.x + a.rotation() * s.bonds.anchor_a[i];
-    const Vec3 xb = b.x + b.rotation() * s.bonds.anchor_b[i];
-    o << xa.x() << ' ' << xa.y() << ' ' << xa.z() << '\n' << xb.x() << ' ' << xb.y() << ' ' << xb.z() << '\n';
+    const auto& a = s.bodies[B.body_a[i]];
+    const auto& b = s.bodies[B.body_b[i]];
+    xa[i] = a.x + a.rotation() * B.anchor_a[i];
+    xb[i] = b.x + b.rotation() * B.anchor_b[i];
+    const Vec3 ab = xb[i] - xa[i];
+    axis[i] = ab.norm() > 0 ? Vec3(ab.normalized()) : B.axis[i];
   }
-  o << "LINES " << n << ' ' << 3 * n << '\n';
-  for (std::size_t i = 0; i < n; ++i) o << "2 " << 2 * i << ' ' << 2 * i + 1 << '\n';
-  o << "CELL_DATA " << n << "\nSCALARS force_N double 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.bonds.force[i].norm() << '\n';
-  o << "SCALARS moment_N_m double 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.bonds.moment[i].norm() << '\n';
-  o << "SCALARS broken int 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < n; ++i) o << int(s.bonds.broken[i]) << '\n';
-  o << "SCALARS interface int 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.bonds.tag[i] << '\n';
-  write_file_atomic(path, o.str());
+  // The split of parallel_bond.cpp's Eq. 4-5 check: tension along the axis a -> b (the stored
+  // force acts on b), shear across it; twist about the axis, bending across it.
+  const auto normal_force = [&](std::size_t i) { return -B.force[i].dot(axis[i]); };
+  const auto shear_force = [&](std::size_t i) {
+    return (B.force[i] - B.force[i].dot(axis[i]) * axis[i]).norm();
+  };
+  const auto twist = [&](std::size_t i) { return B.moment[i].dot(axis[i]); };
+  const auto bending = [&](std::size_t i) { return (B.moment[i] - twist(i) * axis[i]).norm(); };
+
+  PolyData d(2 * n, 0, n);
+  d.o << "<CellData Scalars=\"normal_force_N\">\n";
+  d.scalars("Float64", "normal_force_N", n, normal_force);
+  d.scalars("Float64", "shear_force_N", n, shear_force);
+  d.scalars("Float64", "bending_moment_N_m", n, bending);
+  d.scalars("Float64", "twist_moment_N_m", n, twist);
+  d.vectors("force_N", n, [&](std::size_t i) { return B.force[i]; });
+  d.vectors("moment_N_m", n, [&](std::size_t i) { return B.moment[i]; });
+  d.scalars("UInt8", "broken", n, [&](std::size_t i) { return int(B.broken[i]); });
+  d.scalars("Int32", "interface", n, [&](std::size_t i) { return B.tag[i]; });
+  d.o << "</CellData>\n<Points>\n";
+  d.vectors(nullptr, 2 * n, [&](std::size_t i) { return i % 2 == 0 ? xa[i / 2] : xb[i / 2]; });
+  d.o << "</Points>\n";
+  d.cells("Lines", n, 2);
+  write_file_atomic(path, d.finish());
+}
+
+ParaViewSeries::ParaViewSeries(std::string dir) : dir_(std::move(dir)) { make_directories(dir_); }
+
+void ParaViewSeries::write(const System& s, double time_s) {
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "_%04d.vtp", snapshots());
+  write_vtp_particles(dir_ + "/particles" + stem, s);
+  write_vtp_bonds(dir_ + "/bonds" + stem, s);
+  times_s_.push_back(time_s);
+
+  std::ostringstream o;
+  o << std::setprecision(12);
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+    << "<Collection>\n";
+  for (std::size_t k = 0; k < times_s_.size(); ++k) {
+    std::snprintf(stem, sizeof stem, "_%04zu.vtp", k);
+    o << "<DataSet timestep=\"" << times_s_[k] << "\" part=\"0\" name=\"particles\" file=\"particles" << stem
+      << "\"/>\n"
+      << "<DataSet timestep=\"" << times_s_[k] << "\" part=\"1\" name=\"bonds\" file=\"bonds" << stem << "\"/>\n";
+  }
+  o << "</Collection>\n</VTKFile>\n";
+  write_file_atomic(collection_path(), o.str());
 }
 
 }  // namespace straw::dem

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -612,6 +613,7 @@ void ThreePointBending::write_outputs(const DemBendingResult& r, const std::stri
   write_csv(dir + "/force_displacement.csv", t);
   nlohmann::json j = r.to_json();
   j["case"] = case_.source;
+  if (case_.solver->vtk_snapshots > 0) j["pvd"] = std::string("vtk/") + ParaViewSeries::collection_name;
   write_json(dir + "/summary.json", j);
 }
 
@@ -625,30 +627,27 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   DemBendingResult r = result_header();
 
   start_loading();
-  const std::string vtk_dir = opt.output_dir.empty() ? "" : opt.output_dir + "/vtk";
-  int vtk_written = 0;
+  // ParaView snapshots (dem/io/vtk.h), timed as the curve's time column (the quasi-static route's
+  // loading time at the case's speed).
   const int vtk_total = opt.output_dir.empty() ? 0 : so.vtk_snapshots;
-  if (vtk_total > 0) make_directories(vtk_dir);
+  std::optional<ParaViewSeries> vtk;
+  if (vtk_total > 0) vtk.emplace(opt.output_dir + "/vtk");
   auto write_snapshot = [&]() {
-    char name[64];
-    std::snprintf(name, sizeof name, "/particles_%03d.vtk", vtk_written);
-    write_vtk_particles(vtk_dir + name, s);
-    std::snprintf(name, sizeof name, "/bonds_%03d.vtk", vtk_written);
     if (quasi_static_) quasi_static_->sync_bond_loads();
     else s.sync_bond_loads();
-    write_vtk_bonds(vtk_dir + name, s);
-    ++vtk_written;
+    vtk->write(s, r.time_s.empty() ? 0.0 : r.time_s.back());
   };
   if (vtk_total > 0) write_snapshot();
   // Snapshots spread evenly over the deflection up to the stop (the first one written above).
   const Snapshot snapshot = [&](double defl) {
-    if (vtk_total > 1 && defl >= d_stop * vtk_written / (vtk_total - 1) && vtk_written < vtk_total) write_snapshot();
+    const int written = vtk ? vtk->snapshots() : 0;
+    if (vtk_total > 1 && defl >= d_stop * written / (vtk_total - 1) && written < vtk_total) write_snapshot();
   };
   if (quasi_static_)
     load_quasi_static(r, opt, snapshot);
   else
     load_explicit(r, opt, snapshot);
-  if (vtk_total > 0 && vtk_written < vtk_total) write_snapshot();
+  if (vtk && vtk->snapshots() < vtk_total) write_snapshot();
   r.broken_bonds = s.broken_bonds;
   evaluate(r);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -11,3 +11,8 @@ straw_add_test(test_dem_paper
 straw_add_test(test_dem_solvers
   SOURCES test_solvers.cpp test_exact_rig.cpp
   LIBS straw_dem LABELS slow)
+# ParaView output parsed by libxml2 (a strict parser; Debian libxml2-dev, in .ci/setup).
+find_package(LibXml2 REQUIRED)
+straw_add_test(test_dem_paraview
+  SOURCES test_paraview.cpp
+  LIBS straw_dem LibXml2::LibXml2 nlohmann_json::nlohmann_json LABELS quick)

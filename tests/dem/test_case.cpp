@@ -224,8 +224,10 @@ TEST(DemCli, WritesCsvJsonAndVtk) {
   for (const char* k : {"slope_N_per_mm", "E_eq6_GPa", "span_mm", "bonds_per_interface", "dt_s", "steps", "wall_s",
                         "slope_indenter_N_per_mm", "E_eq6_indenter_GPa", "kinetic_energy_ratio"})
     EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_TRUE(fs::exists(dir / "out/vtk/particles_000.vtk"));
-  EXPECT_TRUE(fs::exists(dir / "out/vtk/bonds_001.vtk"));
+  EXPECT_TRUE(fs::exists(dir / "out/vtk/dem.pvd"));  // the files' contents: test_paraview.cpp
+  EXPECT_TRUE(fs::exists(dir / "out/vtk/particles_0000.vtp"));
+  EXPECT_TRUE(fs::exists(dir / "out/vtk/bonds_0001.vtp"));
+  EXPECT_FALSE(fs::exists(dir / "out/vtk/bonds_0002.vtp"));  // vtk_snapshots = 2
 }
 
 TEST(DemStraw, TopologiesReportTheirBondCountsAndConserveMass) {
