@@ -7,7 +7,8 @@ add_library(straw_case
   src/bending_test.cpp
   src/results.cpp
   src/plot.cpp
-  src/convergence.cpp)
+  src/convergence.cpp
+  src/run_budget.cpp)
 target_include_directories(straw_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(straw_case PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen)
 target_compile_options(straw_case PRIVATE ${STRAW_WARNINGS})

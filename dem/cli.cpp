@@ -10,13 +10,14 @@
 #include "dem/dem_bending_test.h"
 #include "dem/model.h"
 #include "dem/rig/three_point_bending.h"
+#include "run_budget.h"
 
 namespace straw::dem {
 
 namespace {
 
 void run_case(const std::string& path, const std::string& out, bool rig_speed, double speed_scale, bool quiet,
-              int threads, const std::string& bond_evaluation, const std::string& method) {
+              int threads, const std::string& bond_evaluation, const std::string& method, bool force) {
   DemBendingCase c = load_dem_bending_case(path);
   if (!bond_evaluation.empty()) c = with_bond_evaluation(c, bond_evaluation);
   if (!method.empty()) c = with_method(c, method);
@@ -26,7 +27,9 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
   o.output_dir = out;
   o.progress = !quiet;
   o.threads = threads;
-  const DemBendingResult r = run_dem_bending_test(c, o);
+  ThreePointBending rig(c);
+  check_run_budget(path, rig.estimate(), force);  // guard rails: refused before it starts
+  const DemBendingResult r = rig.run(o);
   const int per_interface = r.bonds_per_interface.empty() ? 0 : r.bonds_per_interface[r.bonds_per_interface.size() / 2];
   if (r.method == "quasi_static")
     std::printf("%s: topology %s, %ld bonds (%d per middle interface), quasi-static, %ld increments, %ld Newton iterations, %.3f s\n",
@@ -139,7 +142,9 @@ void register_commands(CLI::App& app, CLI::App& bench_app) {
       ->check(CLI::IsMember({"per_bond", "interface"}));
   cmd->add_option("--method", method, "override [dem.solver] method: explicit (in time) or quasi_static (equilibrium per increment)")
       ->check(CLI::IsMember({"explicit", "quasi_static"}));
-  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet, threads, bond_evaluation, method); });
+  static bool force = false;
+  cmd->add_flag("--force", force, "run even when the estimate exceeds the machine's memory or an hour");
+  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet, threads, bond_evaluation, method, force); });
 
   auto* b = bench_app.add_subcommand("dem", "DEM engine: steps/s and bond updates/s");
   static std::string bench_case = "cases/paper/bending.toml";

@@ -22,7 +22,7 @@ if(STRAW_WITH_FEM)
   target_link_options(straw_fem_dealii PRIVATE -fuse-ld=gold -Wl,--no-undefined)
 
   # Case reading, results, convergence studies, the CLI and the module's loader: plain C++20.
-  add_library(straw_fem cli.cpp tube/tube_case.cpp tube_convergence.cpp fem_backend.cpp)
+  add_library(straw_fem cli.cpp tube/tube_case.cpp tube_convergence.cpp fem_backend.cpp run_estimate.cpp)
   target_link_libraries(straw_fem PUBLIC straw_case straw_beam CLI11::CLI11 Eigen3::Eigen ${CMAKE_DL_LIBS})
   target_compile_definitions(straw_fem PRIVATE STRAW_FEM_MODULE_PATH="$<TARGET_FILE:straw_fem_dealii>")
   add_dependencies(straw_fem straw_fem_dealii)

@@ -13,6 +13,7 @@
 #include "bending_test.h"
 #include "fem_reference/beam/beam_theory.h"
 #include "fem_reference/beam/timoshenko_fe.h"
+#include "fem_reference/run_estimate.h"
 #include "fem_reference/tube_bending.h"
 #include "fem_reference/tube_convergence.h"
 #include "plot.h"
@@ -57,8 +58,10 @@ Plot convergence_plot(const TubeSequence& h, const TubeSequence& p) {
 }
 
 void run_fem(const std::string& case_path, const std::string& out, bool convergence,
-             bool verbose) {
+             bool verbose, bool force) {
   const TubeCase c = load_tube_case(case_path);
+  // Guard rails: refused before the module loads (cases/src/run_budget.h).
+  check_run_budget(case_path, convergence ? estimate_tube_sequences(c) : estimate_tube_run(c), force);
   const bool root = mpi_rank() == 0;
   if (root) make_directories(out);
   nlohmann::json summary;
@@ -248,7 +251,9 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     cmd->add_flag("--convergence", *convergence,
                   "run the h- and p-sequences of [fem.convergence]; GCI, table and plot");
     cmd->add_flag("-v,--verbose", *verbose, "print each solve");
-    cmd->callback([=] { run_fem(*case_path, *out, *convergence, *verbose); });
+    auto force = std::make_shared<bool>(false);
+    cmd->add_flag("--force", *force, "run even when the estimate exceeds the machine's memory or an hour");
+    cmd->callback([=] { run_fem(*case_path, *out, *convergence, *verbose, *force); });
   }
   {
     auto* cmd = app.add_subcommand("beam", "Closed-form beam theory (Euler-Bernoulli, Timoshenko)");

@@ -97,7 +97,8 @@ void add_pipeline_options(CLI::App* c, PipelineOptions& o, const std::string& de
   c->add_option("--model", o.model, "dem | synthetic (closed-form stand-in, for testing the pipeline)")
       ->check(CLI::IsMember({"dem", "synthetic"}));
   c->add_option("--jobs", o.jobs, "runs in parallel (threads)")->check(CLI::PositiveNumber);
-  c->add_flag_callback("--no-progress", [&o] { o.progress = false; }, "no progress bar");
+  c->add_flag_callback("--no-progress", [&o] { o.progress = false; }, "no progress lines");
+  c->add_flag("--force", o.force, "run even when the estimate exceeds the machine's memory or an hour");
 }
 
 struct BenchOptions {

@@ -13,6 +13,7 @@
 
 #include "bending_test.h"
 #include "dem/dem_bending_test.h"
+#include "dem/run_estimate.h"
 
 namespace straw::calibration {
 
@@ -60,6 +61,15 @@ RunModel make_dem_model(const std::string& case_path, ModulusReading reading) {
                           {"model", "dem"}, {"dem", summary}};
     if (!run.retried.empty()) out["retried_to_a_tenth_of_the_deflection"] = run.retried;
     return out;
+  };
+}
+
+std::function<RunEstimate(const nlohmann::json&)> make_dem_estimator(const std::string& case_path) {
+  auto base = std::make_shared<const dem::DemBendingCase>(dem::load_dem_bending_case(case_path));
+  return [base](const nlohmann::json& p) {
+    dem::DemBendingCase c = *base;
+    set_bond_parameters(c, p);
+    return dem::estimate_dem_run(c);
   };
 }
 

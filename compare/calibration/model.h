@@ -28,6 +28,8 @@ double synthetic_modulus_GPa(double disk_radius_m, double k_nb, double k_tb);
 /// the result also carries every reading under E_by_reading.
 RunModel make_dem_model(const std::string& case_path);
 RunModel make_dem_model(const std::string& case_path, ModulusReading reading);
+/// The cost of a DEM run with these bond parameters (dem/run_estimate.h; the guard rails).
+std::function<RunEstimate(const nlohmann::json& parameters)> make_dem_estimator(const std::string& case_path);
 
 /// A model's closed-form calibration route: bond parameters (SI keys as a run's parameters) that
 /// should give the Eq. 6 modulus `target_Pa`, with the factors it does not solve for taken from

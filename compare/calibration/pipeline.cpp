@@ -49,6 +49,9 @@ SweepOptions sweep_options(const PipelineOptions& o, const std::string& dir, con
   s.progress = o.progress;
   s.label = label;
   s.distribution = o.distribution;
+  s.case_path = o.case_path;
+  s.force = o.force;
+  if (o.model == "dem") s.estimate = make_dem_estimator(o.case_path);
   return s;
 }
 

@@ -19,6 +19,7 @@ struct PipelineOptions {
   std::string model = "dem";  // dem | synthetic
   int jobs = 1;
   bool progress = true;
+  bool force = false;  // run sweeps whose estimate exceeds the guard rails (cases/src/run_budget.h)
   Distribution distribution;
 };
 

@@ -1,5 +1,8 @@
 #include "sweep.h"
 
+#include "progress.h"
+#include "run_budget.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -50,31 +53,23 @@ void remove_stale_temporaries(const std::string& runs_dir) {
     if (e.path().filename().string().find(".json.tmp.") != std::string::npos) fs::remove(e.path(), ec);
 }
 
+// The sweep's progress as every long stage shows it (cases/src/progress.h: a header, percent,
+// elapsed and ETA; plain lines when stderr is no terminal), from any worker thread.
 class ProgressBar {
  public:
-  ProgressBar(bool enabled, std::string label, int total)
-      : enabled_(enabled && ::isatty(2)), label_(std::move(label)), total_(total),
-        start_(std::chrono::steady_clock::now()) {}
+  ProgressBar(bool enabled, const std::string& label, int total)
+      : progress_(label, enabled, std::to_string(total) + " runs"), total_(total) {}
   void update(int done, int reused) {
-    if (!enabled_) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int width = 30;
-    const int fill = total_ ? width * done / total_ : width;
-    const int fresh = done - reused;
-    const double eta = fresh > 0 ? el / fresh * (total_ - done) : 0;
-    std::fprintf(stderr, "\r%s [%s%s] %d/%d runs (%d reused)  %.0f s elapsed, ~%.0f s left ", label_.c_str(),
-                 std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), done, total_, reused, el,
-                 eta);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
+    progress_.update(total_ ? static_cast<double>(done) / total_ : 1.0,
+                     std::to_string(done) + "/" + std::to_string(total_) + " runs (" + std::to_string(reused) +
+                         " reused)");
+    if (done == total_) progress_.done(std::to_string(total_) + " runs, " + std::to_string(reused) + " reused");
   }
 
  private:
-  bool enabled_;
-  std::string label_;
+  Progress progress_;
   int total_;
-  std::chrono::steady_clock::time_point start_;
   std::mutex mutex_;
 };
 
@@ -129,6 +124,19 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
   for (std::size_t k = 0; k < pending.size(); ++k)
     if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(pending[k]);
 
+  if (o.estimate && dist.rank == 0) {  // guard rails (cases/src/run_budget.h): the runs still to do
+    RunEstimate total;
+    std::string first;
+    for (int i : pending) {
+      const RunEstimate e = o.estimate(runs[i].parameters);
+      if (first.empty()) first = e.what;
+      total += e;
+    }
+    total.seconds /= std::max(1, o.jobs);
+    total.what = std::to_string(pending.size()) + " " + o.label + " runs over " + std::to_string(o.jobs) +
+                 " jobs (the first: " + first + ")";
+    check_run_budget(o.case_path, total, o.force);
+  }
   ProgressBar bar(o.progress && dist.rank == 0, o.label, dist.size == 1 ? unique : static_cast<int>(mine.size()) + reused);
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{reused}, executed{0};

@@ -6,6 +6,8 @@
 // parameters and results are assembled in design order.
 #pragma once
 
+#include "run_budget.h"
+
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,10 +34,15 @@ struct Distribution {
 struct SweepOptions {
   std::string dir;      // results go to dir/runs/<id>.json
   int jobs = 1;         // threads in this process
-  bool progress = true; // progress bar on stderr, only when it is a terminal
+  bool progress = true; // progress lines on stderr (cases/src/progress.h)
   std::string label = "sweep";
   bool share_identical = true;  // replicates with identical parameters are run once
   Distribution distribution;
+  // Guard rails (cases/src/run_budget.h): the runs still to do are estimated and refused together
+  // when they exceed the limits, unless `force`.  No estimate: no check (the synthetic model).
+  std::function<RunEstimate(const nlohmann::json& parameters)> estimate;
+  std::string case_path;  // named in the refusal
+  bool force = false;
 };
 
 struct SweepOutcome {

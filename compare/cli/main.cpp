@@ -8,6 +8,8 @@
 //   2  bad input or usage: an unknown command or option, a missing or malformed file or value
 //   3  numerical failure: the run could not produce a result (blow-up, no convergence, singular)
 //   4  any other error (cannot write the output, the FE module missing, an internal error)
+//   5  refused before starting: the run's estimate exceeds the machine's memory or an hour
+//      (cases/src/run_budget.h; --force runs it)
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -20,6 +22,7 @@
 #include "compare/paper/cli.h"
 #include "dem/cli.h"
 #include "results.h"
+#include "run_budget.h"
 #include "suggest.h"
 #ifdef STRAW_HAVE_FEM
 #include "fem_reference/cli.h"
@@ -141,7 +144,7 @@ int main(int argc, char** argv) {
   app.option_defaults()->always_capture_default();  // every --help shows the defaults
   app.footer(
       "\nExit codes: 0 success; 1 a gate failed; 2 bad input or usage; 3 numerical failure (no result);\n"
-      "4 any other error.\n"
+      "4 any other error; 5 refused before starting (estimated beyond the memory or an hour; --force).\n"
       "Example:\n  straw compare cases/paper/compare.toml --out out/paper --threads 2");
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (figures quoted in the README)");
   bench->require_subcommand(1);
@@ -168,6 +171,9 @@ int main(int argc, char** argv) {
   } catch (const straw::InputError& e) {
     std::cerr << "straw: input error: " << e.what() << "\n";
     return 2;
+  } catch (const straw::RunRefused& e) {
+    std::cerr << "straw: refused: " << e.what() << "\n";
+    return 5;
   } catch (const straw::NumericalError& e) {
     std::cerr << "straw: numerical failure: " << e.what() << "\n";
     return 3;

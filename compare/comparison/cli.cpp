@@ -12,8 +12,11 @@
 #include "compare/comparison/run_comparison.h"
 #endif
 #include "dem/dem_bending_test.h"
+#include "dem/run_estimate.h"
+#include "run_budget.h"
 #ifdef STRAW_HAVE_FEM
 #include "fem_reference/tube_bending.h"
+#include "fem_reference/run_estimate.h"
 #endif
 
 namespace straw::comparison {
@@ -21,8 +24,10 @@ namespace straw::comparison {
 namespace {
 
 #ifdef STRAW_HAVE_FEM
-int compare_command(const std::string& case_path, const std::string& out, bool quiet, bool studies, int threads) {
+int compare_command(const std::string& case_path, const std::string& out, bool quiet, bool studies, int threads,
+                    bool force) {
   CompareOptions o;
+  o.force = force;
   o.threads = threads;
   o.out_dir = out;
   o.progress = !quiet;
@@ -79,6 +84,26 @@ void check_command(const std::string& case_path) {
     read_evaluation(root);
   }
   std::cout << case_path << ": ok\n";
+  // The run's estimate (the guard rails of cases/src/run_budget.h), the command it is for.
+  RunEstimate e;
+  std::string command;
+#ifdef STRAW_HAVE_FEM
+  if (root.has("dem") && (root.has("material") || root.has("fem"))) {
+    e = estimate_comparison_of(case_path);
+    command = "straw compare";
+  } else if (root.has("material") || root.has("fem")) {
+    e = fem::estimate_tube_run(fem::read_tube_case(root));
+    command = "straw fem";
+  }
+#endif
+  if (command.empty() && root.has("dem")) {
+    e = dem::estimate_dem_run(dem::read_dem_bending_case(root));
+    command = "straw dem";
+  }
+  if (!command.empty())
+    std::cout << "  estimate for `" << command << "`: " << format_duration(e.seconds) << ", " << format_bytes(e.memory_bytes)
+              << " (limits: " << format_duration(default_run_limits().seconds) << ", "
+              << format_bytes(default_run_limits().memory_bytes) << "; " << e.what << ")\n";
 }
 
 }  // namespace
@@ -98,8 +123,10 @@ void register_commands(CLI::App& app, CLI::App& bench) {
         ->check(CLI::PositiveNumber);
     c->add_flag("--quiet", *quiet, "no progress line");
     c->add_flag("--no-studies", *no_studies, "skip the studies listed under [compare] (span, convergence)");
+    auto force = std::make_shared<bool>(false);
+    c->add_flag("--force", *force, "run even when the estimate exceeds the machine's memory or an hour");
     c->callback([=]() {
-      const int rc = compare_command(*case_path, *out, *quiet, !*no_studies, *threads);
+      const int rc = compare_command(*case_path, *out, *quiet, !*no_studies, *threads, *force);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });
   }

@@ -1,5 +1,8 @@
 #include "convergence_study.h"
 
+#include "dem/run_estimate.h"
+#include "fem_reference/run_estimate.h"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -83,7 +86,50 @@ Member fem_member(double parameter, double h, const fem::TubeResult& r) {
   return {parameter, h, r.E_eq6_beam_Pa, r.E_eq6_load_Pa, static_cast<double>(r.dofs), r.wall_s};
 }
 
+// The members of the DEM studies (run and estimated alike): unit height x {2, 1, 1/2}, time step
+// and loading speed x {1, 1/2, 1/4}.
+constexpr double unit_height_factors[] = {2.0, 1.0, 0.5};
+constexpr double time_factors[] = {1.0, 0.5, 0.25};
+
 }  // namespace
+
+RunEstimate estimate_convergence_studies(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
+                                         const ConvergenceChoice& choice, const BondRemap& remap) {
+  RunEstimate total;
+  if (choice.dem_unit_height && remap) {
+    const double h0 = dem::unit_height_m(dc);
+    for (double f : unit_height_factors) {
+      dem::DemBendingCase c;
+      try {
+        c = dem::with_unit_height(dc, f * h0);
+      } catch (const std::invalid_argument&) {
+        continue;  // reported, at its key, when the study runs
+      }
+      remap(c);
+      total += dem::estimate_dem_run(c);
+    }
+  }
+  if (choice.dem_spheres_per_ring) {
+    const int n0 = dem::spheres_per_ring(dc);
+    for (int n : {n0 / 2, n0, 2 * n0}) {
+      dem::DemBendingCase c = dem::with_spheres_per_ring(dc, n);
+      if (remap) remap(c);
+      total += dem::estimate_dem_run(c);
+    }
+  }
+  for (double f : time_factors) {
+    if (choice.dem_time_step) total += dem::estimate_dem_run(dem::with_time_step_scale(dem::with_method(dc, "explicit"), f));
+    if (choice.dem_loading_rate) total += dem::estimate_dem_run(dem::with_speed_scale(dem::with_method(dc, "explicit"), f));
+  }
+  if (choice.fem_h || choice.fem_p) {
+    fem::TubeCase t = tc;
+    if (!choice.fem_h) t.fem.h_refinements.clear();
+    if (!choice.fem_p) t.fem.p_degrees.clear();
+    total += fem::estimate_tube_sequences(t);
+  }
+  total.what = "convergence studies: " + total.what;
+  return total;
+}
 
 std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
                                            const ConvergenceChoice& choice, const BondRemap& remap,
@@ -94,7 +140,7 @@ std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const 
     if (!remap) throw std::logic_error("dem_unit_height without a bond remap (checked when [compare] is read)");
     const double h0 = dem::unit_height_m(dc);
     std::vector<Member> m;
-    for (double f : {2.0, 1.0, 0.5}) {
+    for (double f : unit_height_factors) {
       dem::DemBendingCase c;
       try {
         c = dem::with_unit_height(dc, f * h0);
@@ -125,7 +171,7 @@ std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const 
   // Time step and loading speed: the case's setting, a half and a quarter of it; the setting is h.
   auto scaled = [&](auto variant, const char* what, double dem::DemBendingResult::*setting, double unit) {
     std::vector<Member> m;
-    for (double f : {1.0, 0.5, 0.25}) {
+    for (double f : time_factors) {
       const auto r = run_dem(variant(dc, f), what, f, progress);
       m.push_back(dem_member(unit * (r.*setting), r.*setting, r));
     }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "case_file.h"
+#include "run_budget.h"
 #include "compare/comparison/agreement.h"
 #include "compare/comparison/report.h"
 #include "dem/dem_bending_test.h"
@@ -37,6 +38,12 @@ ConvergenceChoice read_convergence_choice(const Table& compare_section);
 /// Re-derives a DEM case's bonds after its resolution changed (the comparison's bond mapping);
 /// empty when the case's own bonds are used.
 using BondRemap = std::function<void(dem::DemBendingCase&)>;
+
+/// The studies' runs, estimated before they start (the guard rails, cases/src/run_budget.h): the
+/// same members run_convergence_studies runs.
+RunEstimate estimate_convergence_studies(const dem::DemBendingCase& dem_case, const fem::TubeCase& tube,
+                                         const ConvergenceChoice& choice, const BondRemap& remap);
+
 
 /// Runs the chosen studies.  `case_table` locates errors (e.g. a unit height that does not
 /// divide the straw).

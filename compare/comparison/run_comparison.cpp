@@ -12,6 +12,9 @@
 #include "compare/comparison/convergence_study.h"
 #include "compare/comparison/span_study.h"
 #include "dem/dem_bending_test.h"
+#include "dem/run_estimate.h"
+#include "fem_reference/run_estimate.h"
+#include "run_budget.h"
 #include "fem_reference/beam/beam_theory.h"
 #include "fem_reference/tube_bending.h"
 #include "progress.h"
@@ -143,7 +146,36 @@ SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& 
   return r;
 }
 
+/// The sum of the comparison's runs: the DEM and the FE tube, and the studies it will run.
+RunEstimate estimate_comparison(const dem::DemBendingCase& dc, const fem::TubeCase& tc, const CompareSettings& cs,
+                                bool studies) {
+  RunEstimate e = dem::estimate_dem_run(dc);
+  e += fem::estimate_tube_run(tc);
+  if (studies && !cs.span_ratios.empty()) e += estimate_span_study(dc, tc, cs.span_ratios, cs.study_fem);
+  if (studies && cs.convergence.any()) {
+    BondRemap remap;
+    if (cs.bonds == "mapped") remap = [&tc](dem::DemBendingCase& c) { map_bonds_from_material(c, tc); };
+    RunEstimate c = estimate_convergence_studies(dc, tc, cs.convergence, remap);
+    c.time_key = "[compare.convergence] (or --no-studies)";
+    e += c;
+  }
+  if (studies && (!cs.span_ratios.empty() || cs.convergence.any()) && e.seconds > 3600)
+    e.time_key = "[compare] span_ratios and [compare.convergence], or run with --no-studies";
+  return e;
+}
+
 }  // namespace
+
+RunEstimate estimate_comparison_of(const std::string& case_path, bool studies) {
+  auto file = CaseFile::load(case_path);
+  file->check_top_level(known_case_sections());
+  const Table root = file->root();
+  dem::DemBendingCase dc = dem::read_dem_bending_case(root);
+  const fem::TubeCase tc = fem::read_tube_case(root);
+  const CompareSettings cs = read_compare_settings(root);
+  if (cs.bonds == "mapped") map_bonds_from_material(dc, tc);
+  return estimate_comparison(dc, tc, cs, studies);
+}
 
 void validate_compare_section(const Table& root) { read_compare_settings(root); }
 
@@ -156,6 +188,7 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   const fem::TubeCase tc = fem::read_tube_case(root);
   const CompareSettings cs = read_compare_settings(root);
   if (cs.bonds == "mapped") map_bonds_from_material(dc, tc);
+  check_run_budget(case_path, estimate_comparison(dc, tc, cs, opt.studies), opt.force);  // guard rails
 
   make_directories(opt.out_dir);
   const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress, opt.threads);

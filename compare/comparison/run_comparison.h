@@ -4,6 +4,8 @@
 // then builds comparison.json and report.html from them.
 #pragma once
 
+#include "run_budget.h"
+
 #include <string>
 
 #include "agreement.h"
@@ -16,7 +18,11 @@ struct CompareOptions {
   bool progress = false;
   bool studies = true;  // run the studies listed under [compare] (span, resolution, rate)
   int threads = 1;      // DEM bond-update threads of the main run (results identical for any count)
+  bool force = false;   // run even when the estimate exceeds the guard rails (cases/src/run_budget.h)
 };
+
+/// The comparison's cost (its runs and studies), estimated without running (`straw check`).
+RunEstimate estimate_comparison_of(const std::string& case_path, bool studies = true);
 
 /// Check the [compare] section of a case file (errors: file, line, key) without running anything.
 void validate_compare_section(const Table& root);

@@ -1,5 +1,8 @@
 #include "span_study.h"
 
+#include "dem/run_estimate.h"
+#include "fem_reference/run_estimate.h"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -8,6 +11,38 @@
 #include "fem_reference/beam/beam_theory.h"
 
 namespace straw::comparison {
+
+namespace {
+/// One span of the study: a straw of its own length, the same bonds and rig.
+struct SpanMember {
+  int units;
+  dem::DemBendingCase dem;
+  fem::TubeCase tube;
+};
+SpanMember span_member(const dem::DemBendingCase& dc0, const fem::TubeCase& tc0, double pitch_m, double ratio) {
+  const double D = tc0.specimen.outer_diameter_m, c = tc0.rig.support_contact_length_m;
+  const int units = static_cast<int>(std::lround((ratio * D + 2 * c) / pitch_m));
+  const double length = units * pitch_m;
+  fem::TubeCase tc = tc0;
+  tc.specimen.length_m = length;
+  tc.rig.span_m = length - 2 * c;
+  return {units, dem::with_units(dc0, units), tc};  // equally quasi-static (see with_units)
+}
+}  // namespace
+
+RunEstimate estimate_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc0,
+                                const std::vector<double>& ratios, bool run_fem) {
+  const double h = dem::bond_network_beam(dc0).pitch_m;
+  RunEstimate total;
+  for (double r : ratios) {
+    const SpanMember m = span_member(dc0, tc0, h, r);
+    total += dem::estimate_dem_run(m.dem);
+    if (run_fem) total += fem::estimate_tube_run(m.tube);
+  }
+  total.what = "span study: " + std::to_string(ratios.size()) + " spans, DEM" + (run_fem ? " and FE" : "") +
+               " each";
+  return total;
+}
 
 SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc0,
                          const std::vector<double>& ratios, bool run_fem, double tolerance,
@@ -30,7 +65,7 @@ SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc
   s.x_label = "span / outer diameter";
   s.y_label = "Eq. 6 modulus (GPa)";
 
-  const double D = tc0.specimen.outer_diameter_m, c = tc0.rig.support_contact_length_m;
+  const double D = tc0.specimen.outer_diameter_m;
   const double I = annulus_second_moment(D, tc0.specimen.wall_thickness_m);
   const beam::TubeSection section{D, tc0.specimen.wall_thickness_m};
   const beam::BeamMaterial material = {tc0.material.E_L_Pa, tc0.material.G_LT_Pa,
@@ -39,12 +74,11 @@ SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc
   const double h = network.pitch_m;
 
   for (double r : ratios) {
-    const int units = static_cast<int>(std::lround((r * D + 2 * c) / h));
-    const double length = units * h, L = length - 2 * c;
-    const dem::DemBendingCase dc = dem::with_units(dc0, units);  // equally quasi-static (see there)
-    fem::TubeCase tc = tc0;
-    tc.specimen.length_m = length;
-    tc.rig.span_m = L;
+    const SpanMember member = span_member(dc0, tc0, h, r);
+    const int units = member.units;
+    const double L = member.tube.rig.span_m;
+    const dem::DemBendingCase& dc = member.dem;
+    const fem::TubeCase& tc = member.tube;
 
     if (progress) std::fprintf(stderr, "span study: L/D = %.2f (%d units, L = %.2f mm)\n", L / D, units, 1e3 * L);
     const dem::DemBendingResult d = dem::run_dem_bending_test(dc);

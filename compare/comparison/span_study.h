@@ -5,6 +5,8 @@
 // h on supports of contact length c, so the span is units h - 2 c (close to, not exactly, r D).
 #pragma once
 
+#include "run_budget.h"
+
 #include <string>
 #include <vector>
 
@@ -26,5 +28,9 @@ struct SpanStudy {
 SpanStudy run_span_study(const dem::DemBendingCase& mapped_dem, const fem::TubeCase& tube,
                          const std::vector<double>& span_ratios, bool run_fem, double tolerance,
                          bool progress);
+
+/// The study's runs, estimated before it starts (the guard rails, cases/src/run_budget.h).
+RunEstimate estimate_span_study(const dem::DemBendingCase& mapped_dem, const fem::TubeCase& tube,
+                                const std::vector<double>& span_ratios, bool run_fem);
 
 }  // namespace straw::comparison

@@ -16,6 +16,7 @@
 #include "dem/straw/straw_builder.h"
 #include "dem/solver/quasi_static.h"
 #include "dem/system.h"
+#include "run_budget.h"
 
 namespace straw::dem {
 
@@ -39,6 +40,8 @@ class ThreePointBending {
   void start_loading();
   /// Run to the end, record and evaluate.
   DemBendingResult run(const RunOptions& options);
+  /// Its cost, estimated before it runs (dem/run_estimate.h).
+  RunEstimate estimate() const;
 
  private:
   struct Breakage {
@@ -78,6 +81,7 @@ class ThreePointBending {
   double speed_ = 0;
   double baseline_ = 0;
   BeamRigidities beam_;
+  double estimated_cpu_s_ = 0;
   bool chain_ = false;               // every unit one rigid body: the discrete chain applies
   InterfaceSprings chain_springs_;   // its joints (the middle interface's)
   std::vector<int> body_unit_;       // unit of each body

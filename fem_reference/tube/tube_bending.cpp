@@ -9,6 +9,8 @@
 // materials both respect.
 #include "fem_reference/tube_bending.h"
 
+#include "case_file.h"  // InputError, NumericalError (exit codes 2, 3)
+
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
@@ -57,6 +59,7 @@
 #include <stdexcept>
 
 #include "fem_reference/beam/beam_theory.h"
+#include "fem_reference/tube/axial_slices.h"
 
 namespace straw::fem {
 
@@ -156,28 +159,6 @@ struct Patch {
   }
 };
 
-/// Slice positions on [a, b] for a target cell size growing linearly (rate 0.5) from h_a at a and
-/// h_b at b up to h_max: slices at equal increments of int dz / h(z).
-std::vector<double> graded_slices(double a, double b, double h_a, double h_b, double h_max) {
-  auto h = [&](double z) { return std::min({h_max, h_a + 0.5 * (z - a), h_b + 0.5 * (b - z)}); };
-  const unsigned samples = 4000;
-  std::vector<double> zs(samples + 1), cum(samples + 1, 0.0);
-  for (unsigned i = 0; i <= samples; ++i) zs[i] = a + (b - a) * i / samples;
-  for (unsigned i = 1; i <= samples; ++i)
-    cum[i] = cum[i - 1] + 0.5 * (1.0 / h(zs[i - 1]) + 1.0 / h(zs[i])) * (zs[i] - zs[i - 1]);
-  const unsigned n = std::max(1u, static_cast<unsigned>(std::ceil(cum.back() - 1e-9)));
-  std::vector<double> out{a};
-  unsigned j = 1;
-  for (unsigned k = 1; k < n; ++k) {
-    const double target = cum.back() * k / n;
-    while (cum[j] < target) ++j;
-    const double t = (target - cum[j - 1]) / (cum[j] - cum[j - 1]);
-    out.push_back(zs[j - 1] + t * (zs[j] - zs[j - 1]));
-  }
-  out.push_back(b);
-  return out;
-}
-
 /// Coarse mesh: half annulus (x >= 0) in the cross-section, extruded along z with slices at the
 /// patch edges, the support edge and the tube end; a CylindricalManifold on every cell.
 void make_coarse_mesh(const TubeCase& c, const TubeGeometry& g, Triangulation<dim>& out) {
@@ -190,23 +171,7 @@ void make_coarse_mesh(const TubeCase& c, const TubeGeometry& g, Triangulation<di
       [](const Point<2>& p) { return Point<2>(p[0] * std::cos(p[1]), p[0] * std::sin(p[1])); },
       section);
 
-  const double hc = f.axial_cell_m, hf = hc / 4.0;
-  const double lp = f.load_patch_length_m / 2.0, sp = f.support_patch_length_m / 2.0;
-  std::vector<std::array<double, 2>> segments = {{{0.0, lp}},
-                                                  {{lp, g.support_z - sp}},
-                                                  {{g.support_z - sp, g.support_z}},
-                                                  {{g.support_z, g.support_z + sp}}};
-  if (g.support_z + sp < g.half_length - g.tolerance())
-    segments.push_back({{g.support_z + sp, g.half_length}});
-  std::vector<double> slices{0.0};
-  for (std::size_t s = 0; s < segments.size(); ++s) {
-    const auto [a, b] = segments[s];
-    const bool patch = (s != 1 && s != 4);
-    const std::vector<double> z =
-        patch ? graded_slices(a, b, std::min(hf, b - a), std::min(hf, b - a), std::min(hf, b - a))
-              : graded_slices(a, b, hf, s == 4 ? hc : hf, hc);
-    slices.insert(slices.end(), z.begin() + 1, z.end());
-  }
+  const std::vector<double> slices = tube_axial_slices(c);
   Triangulation<dim> serial;
   GridGenerator::extrude_triangulation(section, slices, serial);
 
@@ -492,12 +457,12 @@ class TubeModel {
       }
       if (next == active) {
         if (active.empty())
-          throw std::runtime_error("contact: the indenter does not touch the tube");
+          throw NumericalError("contact: the indenter does not touch the tube");  // exit code 3
         return 4.0 * force;  // quarter model
       }
       active = std::move(next);
     }
-    throw std::runtime_error("contact: the active set did not settle in " +
+    throw NumericalError("contact: the active set did not settle in " +
                              std::to_string(case_.fem.max_active_set_iterations) +
                              " iterations ([fem] max_active_set_iterations)");
   }
@@ -629,7 +594,7 @@ class TubeModel {
       try {
         cg.solve(matrix_, x, rhs_, amg);
       } catch (const SolverControl::NoConvergence& e) {
-        throw std::runtime_error("CG+AMG did not converge in " + std::to_string(e.last_step) +
+        throw NumericalError("CG+AMG did not converge in " + std::to_string(e.last_step) +
                                  " iterations (residual " + std::to_string(e.last_residual) +
                                  "); raise [fem] max_iterations or use solver = \"direct\"");
       }
@@ -724,7 +689,7 @@ class TubeModel {
       double d = G[7 * k];
       for (unsigned j = 0; j < k; ++j) d -= C[6 * k + j] * C[6 * k + j];
       if (!(d > 1e-10 * scale))
-        throw std::runtime_error("FE system singular: the constraints leave the " +
+        throw NumericalError("FE system singular: the constraints leave the " +
                                  std::string(names[k]) + " of the tube free (" + why + ")");
       C[7 * k] = std::sqrt(d);
       for (unsigned i = k + 1; i < 6; ++i) {
@@ -798,9 +763,8 @@ std::string patch_message(const TubeCase& c, const std::string& which) {
   const bool load = which == "load";
   const double len = load ? c.fem.load_patch_length_m : c.fem.support_patch_length_m;
   const double ang = load ? c.fem.load_patch_angle_rad : c.fem.support_patch_angle_rad;
-  return (c.source.empty() ? std::string() : c.source + ": ") + "the " + which +
-         " patch covers no quadrature point of the mesh, so the tube has no " +
-         (load ? "load" : "support") + ": [fem] " + which + "_patch_length_mm = " +
+  return "the " + which + " patch covers no quadrature point of the mesh, so the tube has no " +
+         std::string(load ? "load" : "support") + ": [fem] " + which + "_patch_length_mm = " +
          std::to_string(1e3 * len) + ", " + which + "_patch_angle_deg = " +
          std::to_string(ang * 180.0 / 3.14159265358979323846) +
          " (widen the patch or refine the mesh)";
@@ -808,7 +772,7 @@ std::string patch_message(const TubeCase& c, const std::string& which) {
 
 void check_deflection(double d, const char* what) {
   if (!std::isfinite(d) || d <= 0)
-    throw std::runtime_error(std::string("FE solution unusable: the ") + what +
+    throw NumericalError(std::string("FE solution unusable: the ") + what +
                              " deflection is " + std::to_string(d) +
                              " m per N (must be finite and > 0): singular or indefinite system?");
 }
@@ -846,8 +810,9 @@ TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
     const double I_sup = model.patch_integral(model.support_patch());
     // A patch narrower than the spacing of the face quadrature points carries no traction: the
     // load would be 0/0 (a NaN solution), and without the support patch the tube has no support.
-    if (!(I_load > 0)) throw std::runtime_error(patch_message(c, "load"));
-    if (!(I_sup > 0)) throw std::runtime_error(patch_message(c, "support"));
+    // Bad input (exit code 2): the case's patch keys.
+    if (!(I_load > 0)) throw InputError(c.source, 0, "[fem] load_patch_length_mm", patch_message(c, "load"));
+    if (!(I_sup > 0)) throw InputError(c.source, 0, "[fem] support_patch_length_mm", patch_message(c, "support"));
     model.check_rigid_modes("symmetry planes and the fixed point at (r_out, 0, 0)");
     const Patch lp = model.load_patch(), sp = model.support_patch();
     const double Fq = F / 4.0;

@@ -4,3 +4,8 @@ straw_add_test(test_cli SOURCES test_cli.cpp LABELS quick)
 if(STRAW_WITH_FEM)
   target_compile_definitions(test_cli PRIVATE STRAW_TEST_FEM)
 endif()
+# Guard rails: refusals (exit code 5), --force, estimates against measured runs (~25 s).
+straw_add_test(test_guard_rails SOURCES test_guard_rails.cpp LIBS nlohmann_json::nlohmann_json LABELS slow)
+if(STRAW_WITH_FEM)
+  target_compile_definitions(test_guard_rails PRIVATE STRAW_TEST_FEM)
+endif()

@@ -1,0 +1,13 @@
+// The cost of one DEM bending run, estimated from its case before it runs (cases/src/run_budget.h:
+// the guard rails of `straw`).  Builds the straw (the setup, ~0.01 s for the paper's) to know its
+// bonds, interfaces and time step; runs nothing.
+#pragma once
+
+#include "dem/dem_bending_test.h"
+#include "run_budget.h"
+
+namespace straw::dem {
+
+RunEstimate estimate_dem_run(const DemBendingCase& c);
+
+}  // namespace straw::dem
