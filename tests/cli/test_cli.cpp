@@ -1,6 +1,6 @@
 // The `straw` command line (issue 14, items 4 and 7): misspelt commands and options get the
 // nearest name, a bare `straw` lists the commands, one exit-code scheme (0 ok, 1 gate failed,
-// 2 bad input or usage, 3 numerical failure, 4 other), one wording for a missing file, helps with
+// 2 bad input or usage, 3 numerical failure, 4 other, 5 refused by the guard rails), one wording for a missing file, helps with
 // defaults and an example, printed figures formatted.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -210,6 +210,20 @@ TEST(Cli, FailedGateExitsWithOne) {
   EXPECT_EQ(o.status, 1) << o.text;
   EXPECT_TRUE(has(o, "straw compare: gate failed: ")) << o.text;
   EXPECT_TRUE(has(o, " 1 failed, ")) << o.text;
+  std::system(("rm -rf " + dir).c_str());
+}
+#endif
+
+#ifdef STRAW_TEST_FEM
+// Exit code 3 from the FE as from the DEM: CG+AMG given one iteration cannot converge.
+TEST(Cli, FeNumericalFailureExitsWithThree) {
+  const std::string dir = "/tmp/straw_cli_fe_cg_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  std::system(("sed 's/^solver = \"cg_amg\"/solver = \"cg_amg\"\\nmax_iterations = 1/' " + source +
+               "/cases/verification/fe_mpi_cg_amg.toml > " + dir + "/cg.toml").c_str());
+  const Output o = straw("fem " + dir + "/cg.toml --out " + dir + "/out");
+  EXPECT_EQ(o.status, 3) << o.text;
+  EXPECT_TRUE(has(o, "straw: numerical failure: CG+AMG did not converge in 1 iterations")) << o.text;
   std::system(("rm -rf " + dir).c_str());
 }
 #endif
