@@ -26,7 +26,8 @@ void register_commands(CLI::App& app, CLI::App& /*bench*/) {
       ->check(CLI::PositiveNumber);
   c->add_flag("--fully-bonded", o->fully_bonded, "also the fully bonded wall (20-35 s per quasi-static run)");
   c->add_option("--jobs", o->jobs, "runs in parallel (threads)")->check(CLI::PositiveNumber);
-  c->add_flag_callback("--no-progress", [o] { o->progress = false; }, "no progress line");
+  c->add_flag_callback("--no-progress", [o] { o->progress = false; }, "no progress lines");
+  c->add_flag("--force", o->force, "run even when the estimate exceeds the machine's memory or an hour");
   c->add_flag("--report-only", *report_only, "rebuild the CSVs, plots and report from OUT/paper_tables.json");
   c->callback([o, report_only, travel_mm] {
     o->max_indenter_travel_m = 1e-3 * *travel_mm;

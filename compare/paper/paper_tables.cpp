@@ -1,5 +1,9 @@
 #include "paper_tables.h"
 
+#include "dem/run_estimate.h"
+#include "progress.h"
+#include "run_budget.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -185,11 +189,17 @@ std::vector<RankRow> rank(const nlohmann::json& interps) {
 
 namespace {
 
-nlohmann::json run_point(const dem::DemBendingCase& c, const PaperPoint& p) {
+/// The case of one point: the interpretation's case with the point's bonds.
+dem::DemBendingCase with_point(const dem::DemBendingCase& c, const PaperPoint& p) {
   dem::DemBendingCase v = c;
   v.bond.disk_radius_m = p.disk_radius_m;
   v.bond.normal_stiffness_per_area_N_per_m3 = p.k_nb_N_per_m3;
   v.bond.shear_stiffness_per_area_N_per_m3 = p.k_tb_N_per_m3;
+  return v;
+}
+
+nlohmann::json run_point(const dem::DemBendingCase& c, const PaperPoint& p) {
+  const dem::DemBendingCase v = with_point(c, p);
   nlohmann::json j = {{"point", p.id}};
   const auto t0 = std::chrono::steady_clock::now();
   const double S = c.evaluation.deflection_m;
@@ -265,31 +275,45 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
   const std::size_t n_points = points.size(), n_jobs = list.size() * n_points;
   std::vector<dem::DemBendingCase> cases;
   for (const auto& i : list) cases.push_back(apply(base, i));
+  RunEstimate total;  // guard rails (cases/src/run_budget.h): the sum of the runs, over the jobs
+  {
+    std::string first;
+    for (std::size_t k = 0; k < n_jobs; ++k) {
+      const RunEstimate e = dem::estimate_dem_run(with_point(cases[k / n_points], points[k % n_points]));
+      if (first.empty()) first = e.what;
+      total += e;
+    }
+    total.seconds /= std::max(1, o.jobs);
+    total.what = std::to_string(n_jobs) + " paper-tables runs over " + std::to_string(std::max(1, o.jobs)) +
+                 " jobs (the first: " + first + ")";
+    total.time_key = "--only (fewer interpretations) or --jobs";
+    check_run_budget(o.case_path, total, o.force);
+  }
   std::vector<nlohmann::json> out(n_jobs);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex io;
-  const bool tty = o.progress && ::isatty(2);
+  Progress progress("paper-tables", o.progress,
+                    std::to_string(list.size()) + " interpretations x " + std::to_string(n_points) + " points");
   auto worker = [&] {
     for (std::size_t k; (k = next.fetch_add(1)) < n_jobs;) {
       out[k] = run_point(cases[k / n_points], points[k % n_points]);
       const std::size_t d = ++done;
-      if (tty) {
-        std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "\rstraw paper-tables: %zu / %zu runs", d, n_jobs);
-      }
+      std::lock_guard<std::mutex> lock(io);
+      progress.update(static_cast<double>(d) / n_jobs, std::to_string(d) + " / " + std::to_string(n_jobs) + " runs");
     }
   };
   std::vector<std::thread> threads;
   for (int t = 1; t < std::max(1, o.jobs); ++t) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
-  if (tty) std::fprintf(stderr, "\n");
+  progress.done(std::to_string(n_jobs) + " runs");
 
   nlohmann::json j;
   j["case"] = o.case_path;
   j["table4_csv"] = t4;
   j["fig5_csv"] = f5;
   j["method"] = o.method;
+  j["estimated_wall_s"] = total.seconds;  // the guard rails' estimate, against "wall_s"
   j["max_indenter_travel_mm"] = o.max_indenter_travel_m * 1e3;
   j["case_interpretation"] = own.name();
   j["evaluation_deflection_mm"] = base.evaluation.deflection_m * 1e3;

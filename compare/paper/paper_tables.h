@@ -74,6 +74,7 @@ struct PaperTablesOptions {
   double max_indenter_travel_m = 30e-3;
   int jobs = 1;
   bool progress = true;
+  bool force = false;  // run even when the estimate exceeds the guard rails (cases/src/run_budget.h)
 };
 /// Run every point under every interpretation; writes DIR/paper_tables.json, then the report.
 nlohmann::json run_paper_tables(const PaperTablesOptions& o);
