@@ -1,6 +1,10 @@
 #include "vtk.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <iomanip>
 #include <sstream>
 
@@ -14,13 +18,13 @@ namespace {
 // Every name written here is a fixed identifier, so no XML escaping is needed.
 struct PolyData {
   std::ostringstream o;
-  PolyData(std::size_t points, std::size_t verts, std::size_t lines) {
+  PolyData(std::size_t points, std::size_t verts, std::size_t lines, std::size_t polys = 0) {
     o << std::setprecision(9);
     o << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
       << "<PolyData>\n"
       << "<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"" << verts << "\" NumberOfLines=\"" << lines
-      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << polys << "\">\n";
   }
   void open(const char* type, const char* name, int components) {
     o << "<DataArray type=\"" << type << "\"" << (name ? std::string(" Name=\"") + name + "\"" : std::string())
@@ -113,6 +117,56 @@ void write_vtp_bonds(const std::string& path, const System& s) {
   write_file_atomic(path, d.finish());
 }
 
+void write_vtp_walls(const std::string& path, const System& s) {
+  // Walls are unbounded in one or two directions; they are drawn over the spheres' reach (their
+  // extent from the wall's origin along each drawn direction, x 1.5).
+  auto reach = [&](const Wall& w, const Vec3& dir) {
+    double r = 0;
+    for (std::size_t i = 0; i < s.spheres.size(); ++i)
+      r = std::max(r, std::abs((s.sphere_position(static_cast<int>(i)) - w.origin).dot(dir)) + s.spheres[i].radius);
+    return 1.5 * std::max(r, 1e-9);
+  };
+  std::vector<std::array<Vec3, 4>> quads;
+  std::vector<int> owner;
+  for (std::size_t k = 0; k < s.walls.size(); ++k) {
+    const Wall& w = s.walls[k];
+    if (w.kind == Wall::Kind::cylinder) {
+      const Vec3 a = w.along.normalized();
+      const Vec3 u = a.unitOrthogonal(), v = a.cross(u);
+      const double h = reach(w, a);
+      const int n = 32;
+      for (int i = 0; i < n; ++i) {
+        const double t0 = 2 * std::numbers::pi * i / n, t1 = 2 * std::numbers::pi * (i + 1) / n;
+        const Vec3 r0 = w.radius * (std::cos(t0) * u + std::sin(t0) * v);
+        const Vec3 r1 = w.radius * (std::cos(t1) * u + std::sin(t1) * v);
+        quads.push_back({w.origin + r0 - h * a, w.origin + r1 - h * a, w.origin + r1 + h * a, w.origin + r0 + h * a});
+        owner.push_back(static_cast<int>(k));
+      }
+    } else {
+      const Vec3 n = w.normal.normalized();
+      const Vec3 a = w.kind == Wall::Kind::strip ? w.along.normalized() : n.unitOrthogonal();
+      const Vec3 b = n.cross(a);
+      const double lo = w.kind == Wall::Kind::strip ? w.s_min : -reach(w, a);
+      const double hi = w.kind == Wall::Kind::strip ? w.s_max : reach(w, a);
+      const double h = reach(w, b);
+      quads.push_back({w.origin + lo * a - h * b, w.origin + hi * a - h * b, w.origin + hi * a + h * b,
+                       w.origin + lo * a + h * b});
+      owner.push_back(static_cast<int>(k));
+    }
+  }
+  const std::size_t n = quads.size();
+  PolyData d(4 * n, 0, 0, n);
+  d.o << "<CellData Scalars=\"wall\" Vectors=\"force_N\">\n";
+  d.scalars("Int32", "wall", n, [&](std::size_t i) { return owner[i]; });
+  d.vectors("force_N", n, [&](std::size_t i) { return s.walls[owner[i]].force; });
+  d.vectors("velocity_m_per_s", n, [&](std::size_t i) { return s.walls[owner[i]].velocity; });
+  d.o << "</CellData>\n<Points>\n";
+  d.vectors(nullptr, 4 * n, [&](std::size_t i) { return quads[i / 4][i % 4]; });
+  d.o << "</Points>\n";
+  d.cells("Polys", n, 4);
+  write_file_atomic(path, d.finish());
+}
+
 ParaViewSeries::ParaViewSeries(std::string dir) : dir_(std::move(dir)) { make_directories(dir_); }
 
 void ParaViewSeries::write(const System& s, double time_s) {
@@ -120,6 +174,7 @@ void ParaViewSeries::write(const System& s, double time_s) {
   std::snprintf(stem, sizeof stem, "_%04d.vtp", snapshots());
   write_vtp_particles(dir_ + "/particles" + stem, s);
   write_vtp_bonds(dir_ + "/bonds" + stem, s);
+  write_vtp_walls(dir_ + "/walls" + stem, s);
   times_s_.push_back(time_s);
 
   std::ostringstream o;
@@ -130,7 +185,8 @@ void ParaViewSeries::write(const System& s, double time_s) {
     std::snprintf(stem, sizeof stem, "_%04zu.vtp", k);
     o << "<DataSet timestep=\"" << times_s_[k] << "\" part=\"0\" name=\"particles\" file=\"particles" << stem
       << "\"/>\n"
-      << "<DataSet timestep=\"" << times_s_[k] << "\" part=\"1\" name=\"bonds\" file=\"bonds" << stem << "\"/>\n";
+      << "<DataSet timestep=\"" << times_s_[k] << "\" part=\"1\" name=\"bonds\" file=\"bonds" << stem << "\"/>\n"
+      << "<DataSet timestep=\"" << times_s_[k] << "\" part=\"2\" name=\"walls\" file=\"walls" << stem << "\"/>\n";
   }
   o << "</Collection>\n</VTKFile>\n";
   write_file_atomic(collection_path(), o.str());

@@ -9,6 +9,9 @@
 //   bonds_NNNN.vtp                part 1: bonds (Lines), cell data normal_force_N (+ tension),
 //                                 shear_force_N, bending_moment_N_m, twist_moment_N_m, force_N and
 //                                 moment_N_m (world vectors, on body b), broken (0/1), interface
+//   walls_NNNN.vtp                part 2: the supports and the indenter (Polys: quads, the cylinder
+//                                 as 32 facets), cell data wall (index), force_N (the spheres' total
+//                                 force on that wall), velocity_m_per_s; drawn over the spheres' reach
 // The .pvd is rewritten (atomically) after every snapshot: a run stopped early leaves a valid one.
 #pragma once
 
@@ -21,6 +24,7 @@ namespace straw::dem {
 
 void write_vtp_particles(const std::string& path, const System& s);
 void write_vtp_bonds(const std::string& path, const System& s);
+void write_vtp_walls(const std::string& path, const System& s);
 
 /// The snapshots of one run and their collection file.
 class ParaViewSeries {

@@ -90,7 +90,7 @@ Array read_array(xmlNode* a) {
 /// values, Verts/Lines whose offsets end at the connectivity's size and index existing points,
 /// every point (cell) array with one tuple per point (cell).
 struct PolyData {
-  long points = 0, verts = 0, lines = 0;
+  long points = 0, verts = 0, lines = 0, polys = 0;
   std::vector<double> xyz;
   std::vector<long> line_connectivity;
   std::map<std::string, Array> point_data, cell_data;
@@ -132,12 +132,14 @@ PolyData read_polydata(const fs::path& p) {
   r.points = to_long(attr(piece, "NumberOfPoints"), "NumberOfPoints");
   r.verts = to_long(attr(piece, "NumberOfVerts"), "NumberOfVerts");
   r.lines = to_long(attr(piece, "NumberOfLines"), "NumberOfLines");
+  r.polys = to_long(attr(piece, "NumberOfPolys"), "NumberOfPolys");
   const Array xyz = read_array(only_child(only_child(piece, "Points"), "DataArray"));
   if (xyz.components != 3 || static_cast<long>(xyz.values.size()) != 3 * r.points)
     throw std::runtime_error(p.string() + ": Points do not hold 3 x NumberOfPoints values");
   r.xyz = xyz.values;
   read_cells(piece, "Verts", r.verts, r.points);
   r.line_connectivity = read_cells(piece, "Lines", r.lines, r.points);
+  read_cells(piece, "Polys", r.polys, r.points);
   auto read_data = [&](const char* block, long tuples, std::map<std::string, Array>& out) {
     for (xmlNode* b : children(piece, block))
       for (xmlNode* a : children(b, "DataArray")) {
@@ -149,7 +151,7 @@ PolyData read_polydata(const fs::path& p) {
       }
   };
   read_data("PointData", r.points, r.point_data);
-  read_data("CellData", r.verts + r.lines, r.cell_data);
+  read_data("CellData", r.verts + r.lines + r.polys, r.cell_data);
   return r;
 }
 
@@ -222,13 +224,13 @@ TEST(ParaView, CollectionListsEverySnapshotWithItsTime) {
   ASSERT_EQ(name_of(pvd.root()), "VTKFile");
   EXPECT_EQ(attr(pvd.root(), "type"), "Collection");
   const auto sets = children(only_child(pvd.root(), "Collection"), "DataSet");
-  ASSERT_EQ(sets.size(), 4u);  // two snapshots x (particles, bonds)
-  const std::vector<std::string> files = {"particles_0000.vtp", "bonds_0000.vtp", "particles_0001.vtp",
-                                          "bonds_0001.vtp"};
+  ASSERT_EQ(sets.size(), 6u);  // two snapshots x (particles, bonds, walls)
+  const std::vector<std::string> files = {"particles_0000.vtp", "bonds_0000.vtp", "walls_0000.vtp",
+                                          "particles_0001.vtp", "bonds_0001.vtp", "walls_0001.vtp"};
   for (std::size_t k = 0; k < sets.size(); ++k) {
     EXPECT_EQ(attr(sets[k], "file"), files[k]);
-    EXPECT_EQ(attr(sets[k], "part"), k % 2 == 0 ? "0" : "1");
-    EXPECT_DOUBLE_EQ(std::stod(attr(sets[k], "timestep")), k < 2 ? 0.0 : 0.25);
+    EXPECT_EQ(attr(sets[k], "part"), std::to_string(k % 3));
+    EXPECT_DOUBLE_EQ(std::stod(attr(sets[k], "timestep")), k < 3 ? 0.0 : 0.25);
     EXPECT_NO_THROW(read_polydata(dir / files[k])) << files[k];
   }
   EXPECT_EQ(read_polydata(dir / "bonds_0001.vtp").cell_data.at("broken").values[0], 1);
@@ -263,7 +265,7 @@ TEST(ParaView, DemRunWritesAWellFormedSeries) {
   EXPECT_EQ(nlohmann::json::parse(js).value("pvd", ""), "vtk/dem.pvd");
   Doc pvd(dir / "out/vtk/dem.pvd");
   const auto sets = children(only_child(pvd.root(), "Collection"), "DataSet");
-  ASSERT_GE(sets.size(), 4u);
+  ASSERT_GE(sets.size(), 6u);
   double last_time = -1;
   for (xmlNode* set : sets) {
     const PolyData d = read_polydata(dir / "out/vtk" / attr(set, "file"));
@@ -273,4 +275,14 @@ TEST(ParaView, DemRunWritesAWellFormedSeries) {
     last_time = t;
   }
   EXPECT_GT(last_time, 0.0);  // the snapshots span the loading
+  // The last walls: two supports (a quad each) and the indenter (32 facets), which the straw
+  // pushes up (the force on the wall, +z) by the load of the curve's end.
+  const PolyData walls = read_polydata(dir / "out/vtk" / attr(sets.back(), "file"));
+  ASSERT_EQ(walls.polys, 2 + 32);
+  const auto& wall = walls.cell_data.at("wall").values;
+  const auto& force = walls.cell_data.at("force_N").values;
+  EXPECT_EQ(wall.front(), 0);
+  EXPECT_EQ(wall.back(), 2);
+  EXPECT_GT(force[3 * 33 + 2], 0.0) << "the indenter's vertical force";
+  EXPECT_LT(force[2], 0.0) << "a support's vertical force";
 }
