@@ -28,7 +28,7 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
   o.progress = !quiet;
   o.threads = threads;
   ThreePointBending rig(c);
-  check_run_budget(path, rig.estimate(), force);  // guard rails: refused before it starts
+  check_run_budget(path, rig.estimate(!out.empty()), force);  // guard rails: refused before it starts
   const DemBendingResult r = rig.run(o);
   const int per_interface = r.bonds_per_interface.empty() ? 0 : r.bonds_per_interface[r.bonds_per_interface.size() / 2];
   if (r.method == "quasi_static")

@@ -8,6 +8,7 @@
 
 namespace straw::dem {
 
-RunEstimate estimate_dem_run(const DemBendingCase& c);
+/// `writes_output`: the run writes its files (`straw dem --out`), ParaView snapshots included.
+RunEstimate estimate_dem_run(const DemBendingCase& c, bool writes_output = false);
 
 }  // namespace straw::dem

@@ -149,7 +149,7 @@ SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& 
 /// The sum of the comparison's runs: the DEM and the FE tube, and the studies it will run.
 RunEstimate estimate_comparison(const dem::DemBendingCase& dc, const fem::TubeCase& tc, const CompareSettings& cs,
                                 bool studies) {
-  RunEstimate e = dem::estimate_dem_run(dc);
+  RunEstimate e = dem::estimate_dem_run(dc, true);  // the base run writes out_dir/dem
   e += fem::estimate_tube_run(tc);
   if (studies && !cs.span_ratios.empty()) e += estimate_span_study(dc, tc, cs.span_ratios, cs.study_fem);
   if (studies && cs.convergence.any()) {

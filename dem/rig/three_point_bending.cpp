@@ -627,7 +627,7 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   const SolverSettings& so = *case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
   DemBendingResult r = result_header();
-  estimated_cpu_s_ = estimate().seconds;  // before the run changes the bonds' evaluation
+  estimated_cpu_s_ = estimate(!opt.output_dir.empty()).seconds;  // before the run changes the bonds' evaluation
 
   start_loading();
   // ParaView snapshots (dem/io/vtk.h), timed as the curve's time column (the quasi-static route's
@@ -743,6 +743,9 @@ namespace {
 // iterations per increment (`straw bench dem`, 2026-12-16).  A bond evaluated on its own in a Newton
 // iteration is taken to cost an interface (not measured: the fully bonded straw, whose sparse solve
 // also grows faster than linearly, is underestimated).
+// Writing ParaView snapshots (ASCII XML, dem/io/vtk.h): 0.42 s of CPU for 4 snapshots of the paper
+// straw, 12 720 bonds and 1728 spheres (12 MB; `straw dem` with vtk_snapshots = 4 and 0, 2026-12-17).
+constexpr double vtk_s_per_item = 0.42 / (4.0 * (12720.0 + 1728.0));
 constexpr double explicit_s_per_sphere_step = 0.87 / (75727.0 * 1728.0);
 constexpr double explicit_s_per_bond_update = 1.0 / 1.88e7;
 constexpr double explicit_s_per_interface_update = 1e-8;
@@ -760,7 +763,7 @@ std::string sci(double v) {
 }
 }  // namespace
 
-RunEstimate ThreePointBending::estimate() const {
+RunEstimate ThreePointBending::estimate(bool writes_output) const {
   const System& s = system_;
   const SolverSettings& so = *case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
@@ -813,12 +816,17 @@ RunEstimate ThreePointBending::estimate() const {
              " bonds on their own (" + sci(explicit_s_per_bond_update) + " s each; measured, dem/rig/three_point_bending.cpp)";
     e.time_key = "[dem.solver] method = \"quasi_static\" (or loading_speed_mm_per_s, time_step_s, bond_evaluation)";
   }
+  if (writes_output && so.vtk_snapshots > 0) {
+    const double vtk = so.vtk_snapshots * (bonds + spheres) * vtk_s_per_item;
+    e.seconds += vtk;
+    e.what += "; " + std::to_string(so.vtk_snapshots) + " ParaView snapshots " + sci(vtk) + " s";
+  }
   return e;
 }
 
-RunEstimate estimate_dem_run(const DemBendingCase& c) {
+RunEstimate estimate_dem_run(const DemBendingCase& c, bool writes_output) {
   const ThreePointBending rig(c);
-  return rig.estimate();
+  return rig.estimate(writes_output);
 }
 
 }  // namespace straw::dem

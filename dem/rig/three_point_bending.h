@@ -40,8 +40,9 @@ class ThreePointBending {
   void start_loading();
   /// Run to the end, record and evaluate.
   DemBendingResult run(const RunOptions& options);
-  /// Its cost, estimated before it runs (dem/run_estimate.h).
-  RunEstimate estimate() const;
+  /// Its cost, estimated before it runs (dem/run_estimate.h), with the ParaView snapshots if it
+  /// writes output.
+  RunEstimate estimate(bool writes_output = false) const;
 
  private:
   struct Breakage {
