@@ -9,7 +9,8 @@ add_library(straw_case
   src/parallel_for.cpp
   src/results.cpp
   src/plot.cpp
-  src/convergence.cpp)
+  src/convergence.cpp
+  src/run_budget.cpp)
 # Everything includes these headers by path from the top ("cases/src/case_file.h"); the bare names
 # are still found for compare/diagnosis until it moves (drop this line then).
 target_include_directories(straw_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

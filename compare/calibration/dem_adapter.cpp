@@ -13,6 +13,7 @@
 
 #include "cases/src/bending.h"
 #include "dem/bending_run.h"
+#include "dem/run_estimate.h"
 
 namespace straw::calibration {
 
@@ -58,6 +59,15 @@ CalibrationModel dem_calibration_model(const std::string& case_path, ModulusRead
     return r;
   };
   return m;
+}
+
+std::function<RunEstimate(const nlohmann::json&)> make_dem_estimator(const std::string& case_path) {
+  auto base = std::make_shared<const dem::DemBendingCase>(dem::load_dem_bending_case(case_path));
+  return [base](const nlohmann::json& p) {
+    dem::DemBendingCase c = *base;
+    c.bond = bond_parameters_of_run(p, base->bond);
+    return dem::estimate_dem_run(c);
+  };
 }
 
 ClosedFormRoute dem_closed_form_route(const std::string& case_path) {

@@ -62,6 +62,8 @@ CalibrationModel dem_calibration_model(const std::string& case_path);
 CalibrationModel dem_calibration_model(const std::string& case_path, ModulusReading reading);
 RunModel make_dem_model(const std::string& case_path);
 RunModel make_dem_model(const std::string& case_path, ModulusReading reading);
+/// The cost of a DEM run with these bond parameters (dem/run_estimate.h; the guard rails).
+std::function<RunEstimate(const nlohmann::json& parameters)> make_dem_estimator(const std::string& case_path);
 
 /// A model's closed-form calibration route: bond parameters that should give the Eq. 6 modulus
 /// `target_Pa`, with what it does not solve for taken from `start`.  calibrate validates them with

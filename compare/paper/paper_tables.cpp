@@ -20,6 +20,9 @@
 #include "cases/src/parallel_for.h"
 #include "compare/calibration/design_table.h"
 #include "cases/src/plot.h"
+#include "cases/src/progress.h"
+#include "cases/src/run_budget.h"
+#include "dem/run_estimate.h"
 #include "cases/src/results.h"
 
 namespace straw::paper {
@@ -202,11 +205,17 @@ std::vector<RankRow> rank(const nlohmann::json& interps) {
 
 namespace {
 
-nlohmann::json run_point(const dem::DemBendingCase& c, const PaperPoint& p) {
+/// The case of one point: the interpretation's case with the point's bonds.
+dem::DemBendingCase with_point(const dem::DemBendingCase& c, const PaperPoint& p) {
   dem::DemBendingCase v = c;
   v.bond.disk_radius_m = p.disk_radius_m;
   v.bond.normal_stiffness_per_area_N_per_m3 = p.k_nb_N_per_m3;
   v.bond.shear_stiffness_per_area_N_per_m3 = p.k_tb_N_per_m3;
+  return v;
+}
+
+nlohmann::json run_point(const dem::DemBendingCase& c, const PaperPoint& p) {
+  const dem::DemBendingCase v = with_point(c, p);
   nlohmann::json j = {{"point", p.id}};
   const auto t0 = std::chrono::steady_clock::now();
   const double S = c.evaluation.deflection_m;
@@ -282,25 +291,39 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
   const std::size_t n_points = points.size(), n_jobs = list.size() * n_points;
   std::vector<dem::DemBendingCase> cases;
   for (const auto& i : list) cases.push_back(apply(base, i));
+  RunEstimate total;  // guard rails (cases/src/run_budget.h): the sum of the runs, over the jobs
+  {
+    std::string first;
+    for (std::size_t k = 0; k < n_jobs; ++k) {
+      const RunEstimate e = dem::estimate_dem_run(with_point(cases[k / n_points], points[k % n_points]));
+      if (first.empty()) first = e.what;
+      total += e;
+    }
+    total.seconds /= std::max(1, o.jobs);
+    total.what = std::to_string(n_jobs) + " paper-tables runs over " + std::to_string(std::max(1, o.jobs)) +
+                 " jobs (the first: " + first + ")";
+    total.time_key = "--only (fewer interpretations) or --jobs";
+    check_run_budget(o.case_path, total, o.force);
+  }
   std::vector<nlohmann::json> out(n_jobs);
   std::atomic<std::size_t> done{0};
   std::mutex io;
-  const bool tty = o.progress && ::isatty(2);
+  Progress progress("paper-tables", o.progress,
+                    std::to_string(list.size()) + " interpretations x " + std::to_string(n_points) + " points");
   parallel_for(n_jobs, o.jobs, [&](std::size_t k) {
     out[k] = run_point(cases[k / n_points], points[k % n_points]);
     const std::size_t d = ++done;
-    if (tty) {
-      std::lock_guard<std::mutex> lock(io);
-      std::fprintf(stderr, "\rstraw paper-tables: %zu / %zu runs", d, n_jobs);
-    }
+    std::lock_guard<std::mutex> lock(io);
+    progress.update(static_cast<double>(d) / n_jobs, std::to_string(d) + " / " + std::to_string(n_jobs) + " runs");
   });
-  if (tty) std::fprintf(stderr, "\n");
+  progress.done(std::to_string(n_jobs) + " runs");
 
   nlohmann::json j;
   j["case"] = o.case_path;
   j["table4_csv"] = t4;
   j["fig5_csv"] = f5;
   j["method"] = o.method;
+  j["estimated_wall_s"] = total.seconds;  // the guard rails' estimate, against "wall_s"
   j["max_indenter_travel_mm"] = o.max_indenter_travel_m * 1e3;
   j["case_interpretation"] = own.name();
   j["evaluation_deflection_mm"] = base.evaluation.deflection_m * 1e3;
