@@ -356,19 +356,11 @@ Plot ours_vs_paper(const nlohmann::json& j, const nlohmann::json& in, const std:
 
 }  // namespace
 
-std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
-  std::ifstream f(dir + "/paper_tables.json");
-  if (!f) throw std::runtime_error(dir + "/paper_tables.json: cannot open (run `straw paper-tables CASE --out " + dir + "` first)");
-  nlohmann::json j;
-  try {
-    f >> j;
-  } catch (const std::exception& e) {
-    throw std::runtime_error(dir + "/paper_tables.json: " + e.what());
-  }
-  const auto& names = calibration::modulus_reading_names();
-  const std::vector<RankRow> ranking = rank(j["interpretations"]);
+namespace {
 
-  // Long table: one row per interpretation and point.
+/// paper_tables.csv: one row per interpretation and point.
+std::string long_table_csv(const nlohmann::json& j) {
+  const auto& names = calibration::modulus_reading_names();
   std::ostringstream csv;
   csv.precision(8);
   csv << "interpretation,topology,bond_pairing,table1_moduli,hertz_radius_mm,point,source,R_b_mm,k_nb_N_per_m3,"
@@ -401,8 +393,11 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
       if (run.contains("contact_compliance_mm_per_N")) csv << run["contact_compliance_mm_per_N"].get<double>();
       csv << "," << run["wall_s"].get<double>() << "," << err << "\n";
     }
-  write_file_atomic(dir + "/paper_tables.csv", csv.str());
+  return csv.str();
+}
 
+/// paper_tables_ranking.csv.
+std::string ranking_csv(const std::vector<RankRow>& ranking) {
   std::ostringstream rc;
   rc.precision(6);
   rc << "rank,interpretation,reading,rms_log_ratio,mean_log_ratio,max_abs_log_ratio,points,failed\n";
@@ -411,15 +406,82 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
     rc << i + 1 << "," << r.interpretation << "," << r.reading << "," << r.rms_log_ratio << "," << r.mean_log_ratio
        << "," << r.max_abs_log_ratio << "," << r.points << "," << r.failed << "\n";
   }
-  write_file_atomic(dir + "/paper_tables_ranking.csv", rc.str());
+  return rc.str();
+}
 
-  // Plots: the best (interpretation, reading) and the case's own interpretation read at the indenter.
+/// The Markdown ranking table.
+void ranking_md(std::ostream& md, const std::vector<RankRow>& ranking) {
+  md << "## Ranking (RMS log ratio over the points)\n\n| rank | interpretation | reading | RMS log ratio | mean | max "
+        "abs | points |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < ranking.size(); ++i) {
+    const auto& r = ranking[i];
+    md << "| " << i + 1 << " | " << r.interpretation << " | " << r.reading << " | "
+       << format_significant(r.rms_log_ratio, 3) << " | " << format_fixed(r.mean_log_ratio, 2, Sign::always) << " | "
+       << format_significant(r.max_abs_log_ratio, 3) << " | " << r.points
+       << (r.failed ? " (" + std::to_string(r.failed) + " failed)" : std::string()) << " |\n";
+  }
+}
+
+/// The Markdown table of one interpretation's runs, point by point.
+void point_table_md(std::ostream& md, const nlohmann::json& j, const std::string& interp, const std::string& title) {
+  const auto& names = calibration::modulus_reading_names();
+  const nlohmann::json* in = find_interpretation(j, interp);
+  if (!in) return;
+  md << "\n## " << title << ": `" << interp << "` (" << format_significant(in->at("wall_s").get<double>(), 3)
+     << " s of runs)\n\n| point | R_b (mm) | k_nb (N/m^3) | k_tb (N/m^3) | paper (GPa) |";
+  for (const auto& r : names) md << " " << r << " (GPa) |";
+  for (const auto& r : names) md << " ln ratio " << r << " |";
+  md << "\n|---|---|---|---|---|";
+  for (std::size_t r = 0; r < 2 * names.size(); ++r) md << "---|";
+  md << "\n";
+  for (std::size_t k = 0; k < j["points"].size(); ++k) {
+    const auto& p = j["points"][k];
+    const auto& run = in->at("runs")[k];
+    md << "| " << p["id"].get<std::string>() << " | " << format_significant(p["R_b_mm"].get<double>(), 4) << " | "
+       << format_significant(p["k_nb_N_per_m3"].get<double>(), 4) << " | "
+       << format_significant(p["k_tb_N_per_m3"].get<double>(), 4) << " | "
+       << format_significant(p["paper_E_GPa"].get<double>(), 4) << " |";
+    for (const auto& r : names)
+      md << " "
+         << (run.contains("E_GPa") && run["E_GPa"].contains(r) ? format_significant(run["E_GPa"][r].get<double>(), 4)
+                                                               : "-")
+         << " |";
+    for (const auto& r : names)
+      md << " "
+         << (run.contains("log_ratio") && run["log_ratio"].contains(r)
+                 ? format_fixed(run["log_ratio"][r].get<double>(), 2, Sign::always)
+                 : "-")
+         << " |";
+    md << "\n";
+  }
+}
+
+}  // namespace
+
+std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
+  std::ifstream f(dir + "/paper_tables.json");
+  if (!f)
+    throw std::runtime_error(dir + "/paper_tables.json: cannot open (run `straw paper-tables CASE --out " + dir +
+                             "` first)");
+  nlohmann::json j;
+  try {
+    f >> j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(dir + "/paper_tables.json: " + e.what());
+  }
+  const std::vector<RankRow> ranking = rank(j["interpretations"]);
+
+  write_file_atomic(dir + "/paper_tables.csv", long_table_csv(j));
+  write_file_atomic(dir + "/paper_tables_ranking.csv", ranking_csv(ranking));
+
   std::ostringstream md;
   md << "# The paper's published simulations vs ours\n\n"
      << "Case `" << j["case"].get<std::string>() << "`, DEM route `" << j["method"].get<std::string>()
      << "`; 21 points: Table 4 (`" << j["table4_csv"].get<std::string>() << "`) and the Fig. 5 end points (`"
      << j["fig5_csv"].get<std::string>() << "`). Log ratio = ln(ours / paper's). Made by `straw paper-tables "
      << j["case"].get<std::string>() << " --out " << dir << "`.\n\n";
+  // Plots: the best (interpretation, reading) and the case's own interpretation read at the indenter.
   auto plot_of = [&](const std::string& interp, const std::string& reading, const std::string& stem) {
     const nlohmann::json* in = find_interpretation(j, interp);
     if (!in) return;
@@ -434,49 +496,10 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
   if (!ranking.empty() && ranking.front().points > 0) plot_of(ranking.front().interpretation, ranking.front().reading, "paper_tables_best");
   plot_of(j["case_interpretation"].get<std::string>(), "indenter_fit", "paper_tables_case");
 
-  md << "## Ranking (RMS log ratio over the points)\n\n| rank | interpretation | reading | RMS log ratio | mean | max abs | points |\n"
-        "|---|---|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < ranking.size(); ++i) {
-    const auto& r = ranking[i];
-    md << "| " << i + 1 << " | " << r.interpretation << " | " << r.reading << " | "
-       << format_significant(r.rms_log_ratio, 3) << " | " << format_fixed(r.mean_log_ratio, 2, Sign::always) << " | "
-       << format_significant(r.max_abs_log_ratio, 3) << " | " << r.points
-       << (r.failed ? " (" + std::to_string(r.failed) + " failed)" : std::string()) << " |\n";
-  }
-  auto point_table = [&](const std::string& interp, const std::string& title) {
-    const nlohmann::json* in = find_interpretation(j, interp);
-    if (!in) return;
-    md << "\n## " << title << ": `" << interp << "` (" << format_significant(in->at("wall_s").get<double>(), 3)
-       << " s of runs)\n\n| point | R_b (mm) | k_nb (N/m^3) | k_tb (N/m^3) | paper (GPa) |";
-    for (const auto& r : names) md << " " << r << " (GPa) |";
-    for (const auto& r : names) md << " ln ratio " << r << " |";
-    md << "\n|---|---|---|---|---|";
-    for (std::size_t r = 0; r < 2 * names.size(); ++r) md << "---|";
-    md << "\n";
-    for (std::size_t k = 0; k < j["points"].size(); ++k) {
-      const auto& p = j["points"][k];
-      const auto& run = in->at("runs")[k];
-      md << "| " << p["id"].get<std::string>() << " | " << format_significant(p["R_b_mm"].get<double>(), 4) << " | "
-         << format_significant(p["k_nb_N_per_m3"].get<double>(), 4) << " | "
-         << format_significant(p["k_tb_N_per_m3"].get<double>(), 4) << " | "
-         << format_significant(p["paper_E_GPa"].get<double>(), 4) << " |";
-      for (const auto& r : names)
-        md << " "
-           << (run.contains("E_GPa") && run["E_GPa"].contains(r) ? format_significant(run["E_GPa"][r].get<double>(), 4)
-                                                                 : "-")
-           << " |";
-      for (const auto& r : names)
-        md << " "
-           << (run.contains("log_ratio") && run["log_ratio"].contains(r)
-                   ? format_fixed(run["log_ratio"][r].get<double>(), 2, Sign::always)
-                   : "-")
-           << " |";
-      md << "\n";
-    }
-  };
-  if (!ranking.empty()) point_table(ranking.front().interpretation, "Best interpretation");
+  ranking_md(md, ranking);
+  if (!ranking.empty()) point_table_md(md, j, ranking.front().interpretation, "Best interpretation");
   if (ranking.empty() || ranking.front().interpretation != j["case_interpretation"].get<std::string>())
-    point_table(j["case_interpretation"].get<std::string>(), "The case's own interpretation");
+    point_table_md(md, j, j["case_interpretation"].get<std::string>(), "The case's own interpretation");
   write_file_atomic(dir + "/paper_tables.md", md.str());
   return ranking;
 }
