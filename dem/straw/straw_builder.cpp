@@ -13,7 +13,7 @@ std::vector<SphereShape> unit_spheres(const UnitGeometry& g) {
   for (int l = 0; l < g.layers; ++l) {
     const double x = (l + 0.5) * g.height_m / g.layers - 0.5 * g.height_m;  // layer mid-planes
     for (int j = 0; j < g.spheres_per_ring; ++j) {
-      const double th = 2.0 * std::numbers::pi * j / g.spheres_per_ring + l * g.layer_twist_rad;
+      const double th = 2.0 * std::numbers::pi * j / g.spheres_per_ring + l * g.layer_twist_rad + g.ring_rotation_rad;
       out.push_back({Vec3(x, Rc * std::cos(th), Rc * std::sin(th)), r});
     }
   }
@@ -38,7 +38,7 @@ StrawLayout build_straw(const StrawModel& m, const BondParameters& bond, double 
   std::vector<int> sphere_unit;  // unit of each sphere added
   L.unit_bodies.resize(g.units);
   if (m.topology != Topology::fully_bonded) {
-    const ClumpTemplate clump = make_clump(shape, L.density_kg_per_m3, m.mass_integration_columns);
+    const ClumpTemplate clump = make_clump(shape, L.density_kg_per_m3, props);
     for (int k = 0; k < g.units; ++k) {
       const double xk = (k - 0.5 * (g.units - 1)) * g.height_m;
       RigidBody b;
