@@ -609,7 +609,7 @@ void ThreePointBending::write_outputs(const DemBendingResult& r, const std::stri
   nlohmann::json j = r.to_json();
   j["case"] = case_.source;
   j["estimated_cpu_s"] = estimated_cpu_s_;  // the guard rails' estimate (dem/run_estimate.h)
-  if (case_.solver->vtk_snapshots > 0) j["pvd"] = std::string("vtk/") + ParaViewSeries::collection_name;
+  if (case_.solver.vtk_snapshots > 0) j["pvd"] = std::string("vtk/") + ParaViewSeries::collection_name;
   write_json(dir + "/summary.json", j);
 }
 
@@ -776,7 +776,7 @@ std::string sci(double v) {
 
 RunEstimate ThreePointBending::estimate(bool writes_output) const {
   const System& s = system_;
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
   // The indenter travels the centreline's stop deflection plus the straw-steel contacts' Hertz
   // overlaps (F = 4/3 E* sqrt(r) d^(3/2), a sphere on a flat) at the force the bond network predicts
