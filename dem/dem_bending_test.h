@@ -89,6 +89,7 @@ struct DemBendingResult {
   long newton_iterations_total = 0;
   int newton_iterations_max = 0;      // in one increment
   std::string stopped_early;          // quasi-static: why loading ended before the stop deflection
+  std::size_t unloading_from = 0;     // with_unloading: index of the first unloading point (0: none recorded)
   double held_load_max = 0;           // quasi-static: largest load on the held free motions (N; moments / radius)
   double predicted_EI_N_m2 = 0;       // bond network as a beam (straw/bond_beam_mapping.h)
   double predicted_slope_N_per_m = 0;
@@ -144,6 +145,16 @@ DemBendingCase with_straw_steel_hertz_radius(const DemBendingCase& c, double rad
 /// [dem.solver] max_indenter_travel_mm (the safety stop when the centreline does not reach the
 /// stop deflection: very stiff bond networks on soft contacts need many mm of indenter travel).
 DemBendingCase with_max_indenter_travel(const DemBendingCase& c, double travel_m);
+/// Studies of the diagnosis (compare/diagnosis): the straw-steel Hertz-Mindlin contacts' static and
+/// rolling friction, the straw's contact shear modulus (Table 1's soft contacts or stiffer ones; the
+/// printed value is replaced, so table1_moduli no longer applies to it), the quasi-static increment
+/// (also the recording interval), and unloading: after loading (and the evaluation, which it does not
+/// change) the quasi-static route moves the indenter back until it is back at its start or the force
+/// vanishes, recording as it goes (DemBendingResult::unloading_from).  Throw std::invalid_argument.
+DemBendingCase with_straw_steel_friction(const DemBendingCase& c, double static_friction, double rolling_friction);
+DemBendingCase with_straw_contact_shear_modulus(const DemBendingCase& c, double shear_modulus_Pa);
+DemBendingCase with_quasi_static_increment(const DemBendingCase& c, double increment_m);
+DemBendingCase with_unloading(const DemBendingCase& c);
 std::string topology_name(const DemBendingCase& c);
 std::string bond_pairing_name(const DemBendingCase& c);
 std::string table1_moduli_name(const DemBendingCase& c);

@@ -88,6 +88,7 @@ struct SolverSettings {
   SolverMethod method = SolverMethod::explicit_dynamics;
   std::optional<double> quasi_static_increment_m;  // indenter increment; empty: record_every_m
   std::optional<double> density_scaling;  // explicit: the time step this many times the unscaled one (off if empty)
+  bool unload_after_loading = false;  // quasi-static: after the evaluation, move the indenter back (with_unloading)
 };
 
 }  // namespace straw::dem

@@ -12,6 +12,8 @@
 #include <sys/resource.h>
 
 #include "diagnose.h"
+#include "engine.h"
+#include "engine_synth.h"
 #include "evaluate.h"
 #include "results.h"
 #include "synth.h"
@@ -27,6 +29,18 @@ struct DiagnoseArgs {
   int max_mechanisms = 3;
 };
 
+// cases/paper/bending.toml of the repository the command runs in (the DEM straw of the generators
+// and the bench).
+std::string repository_dem_case() {
+  namespace fs = std::filesystem;
+  for (fs::path p = fs::current_path();; p = p.parent_path()) {
+    if (fs::exists(p / ".git") && fs::exists(p / "cases/paper/bending.toml")) return (p / "cases/paper/bending.toml").string();
+    if (p == p.parent_path()) break;
+  }
+  throw std::runtime_error("no repository with cases/paper/bending.toml above " + fs::current_path().string() +
+                           ": run inside the repository or give --dem-case");
+}
+
 void print_summary(const Diagnosis& d) {
   std::cout << "missing_physics: [";
   for (std::size_t i = 0; i < d.missing_physics.size(); ++i)
@@ -34,6 +48,21 @@ void print_summary(const Diagnosis& d) {
   std::cout << "]\nfit_before: rmse_N " << d.before.rmse << "  bic " << d.before.bic
             << "\nfit_after:  rmse_N " << d.after.rmse << "  bic " << d.after.bic
             << "\nmismatch bins: " << d.mismatch.size() << "   time " << d.seconds << " s\n";
+  if (d.engine) {
+    const EngineFit& e = *d.engine;
+    std::cout << "simulation: " << e.engine << "\n  DEM fit_before: rmse_N " << e.before.rmse << "  bic "
+              << e.before.bic << "\n  DEM fit_after:  rmse_N " << e.after.rmse << "  bic " << e.after.bic
+              << "\n  switched on inside the DEM:";
+    for (const auto& m : e.modelled) std::cout << " " << m;
+    if (!e.not_modelled.empty()) {
+      std::cout << "\n  named, not in the DEM:";
+      for (const auto& m : e.not_modelled) std::cout << " " << m;
+    }
+    for (const auto& [k, v] : e.parameters.items())
+      std::cout << "\n  " << k << ": " << v["parameter"].get<std::string>() << " = " << v["value"].get<double>()
+                << (v["on_bound"].get<bool>() ? " (on a bound of its range)" : "");
+    std::cout << "\n  model runs: " << e.runs << " in " << e.seconds << " s\n";
+  }
   for (std::size_t i = 0; i < d.forms.size(); ++i) std::cout << "form: " << d.forms[i] << "\n";
   for (const auto& c : d.competing)
     std::cout << "competing (step " << c.step << "): " << c.chosen << " and " << c.alternative
@@ -69,7 +98,8 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     o.candidates = da->mechanisms;
     o.max_mechanisms = da->max_mechanisms;
     o.prune_after_first_step = !da->exhaustive;
-    const Diagnosis d = diagnose(s, o);
+    Diagnosis d = diagnose(s, o);
+    if (s.simulation == "dem") d.engine = std::make_shared<const EngineFit>(fit_with_dem(s, d, s.dem_case));
     write_diagnosis(s, d, da->out);
     if (!da->no_report) write_report(da->out);
     print_summary(d);
@@ -84,7 +114,7 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   auto so = std::make_shared<SynthOptions>();
   auto sout = std::make_shared<std::string>();
   CLI::App* sy = app.add_subcommand("synth", "Write a synthetic series with a concealed mechanism (or none)");
-  sy->add_option("--mechanism", so->mechanism, "null or a mechanism id")->required();
+  sy->add_option("--mechanism", so->mechanism, "null or a mechanism id (engines: a class of engine_synth.h)")->required();
   sy->add_option("--seed", so->seed, "random seed");
   sy->add_option("--specimens", so->specimens, "specimens (3 tests each)");
   sy->add_option("--rate", so->sample_rate_hz, "sampling rate (Hz)");
@@ -93,8 +123,16 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   sy->add_option("--format", so->format, "plain | bluehill | semicolon")
       ->check(CLI::IsMember({"plain", "bluehill", "semicolon"}));
   sy->add_option("--out", *sout, "output folder")->required();
-  sy->callback([so, sout] {
-    const auto s = synthesize(*so);
+  auto struth = std::make_shared<std::string>("shared");
+  sy->add_option("--truth", *struth, "shared (the catalogue's forms) | engines (the DEM straw and other forms)")
+      ->check(CLI::IsMember({"shared", "engines"}));
+  sy->callback([so, sout, struth] {
+    EngineSynthOptions eo;
+    eo.mechanism = so->mechanism;
+    eo.seed = so->seed;
+    eo.specimens = so->specimens;
+    if (*struth == "engines") eo.dem_case = repository_dem_case();
+    const auto s = *struth == "engines" ? synthesize_from_engines(eo) : synthesize(*so);
     write_series(s, *sout, so->format);
     std::cout << "wrote " << s.series.tests.size() << " recordings to " << *sout << "\n";
   });
@@ -110,20 +148,39 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   ev->add_option("--json", *eout, "write the result as JSON");
   ev->add_flag("--progress", eo->progress, "one line per series on stderr");
   ev->add_flag("--exhaustive", eo->exhaustive, "diagnose with --exhaustive (no pruning of later steps)");
+  ev->add_option("--truth", eo->truth,
+                 "shared: the generator of the catalogue's forms; engines: the DEM straw and other forms; "
+                 "both: one after the other, both matrices")
+      ->check(CLI::IsMember({"shared", "engines", "both"}));
+  ev->add_option("--dem-case", eo->dem_case, "DEM case of --truth engines (default: the repository's cases/paper/bending.toml)");
   ev->callback([eo, eout] {
     eo->diagnose.prune_after_first_step = !eo->exhaustive;
-    const auto r = evaluate(*eo);
-    std::cout << r.table() << "total time " << r.seconds << " s\n";
-    if (!eout->empty()) write_json(*eout, r.to_json());
+    if (eo->truth != "shared" && eo->dem_case.empty()) eo->dem_case = repository_dem_case();
+    nlohmann::json out = nlohmann::json::object();
+    for (const std::string truth : {"shared", "engines"}) {
+      if (eo->truth != "both" && eo->truth != truth) continue;
+      EvaluationOptions one = *eo;
+      one.truth = truth;
+      const auto r = evaluate(one);
+      std::cout << "truth: " << (truth == "shared" ? "shared forms (synth.h)" : "engines (engine_synth.h)") << "\n"
+                << r.table() << "total time " << r.seconds << " s\n";
+      out[truth] = r.to_json();
+    }
+    if (!eout->empty()) write_json(*eout, eo->truth == "both" ? out : out.begin().value());
   });
 
   auto nrec = std::make_shared<int>(30);
+  auto bsim = std::make_shared<std::string>("beam");
+  auto bmech = std::make_shared<std::string>("viscoelasticity");
   CLI::App* bd = bench.add_subcommand("diagnose", "Diagnose a synthetic 30-recording series (wall time)");
   bd->add_option("--recordings", *nrec, "recordings (3 per specimen)");
-  bd->callback([nrec] {
+  bd->add_option("--simulation", *bsim, "beam | dem (the DEM route re-runs baseline and final fit)")
+      ->check(CLI::IsMember({"beam", "dem"}));
+  bd->add_option("--mechanism", *bmech, "the concealed mechanism of the synthetic series");
+  bd->callback([nrec, bsim, bmech] {
     namespace fs = std::filesystem;
     SynthOptions o;
-    o.mechanism = "viscoelasticity";
+    o.mechanism = *bmech;
     o.seed = 4242;
     o.specimens = std::max(1, *nrec / 3);
     const std::string dir = (fs::temp_directory_path() / "straw_bench_diagnose").string();
@@ -132,8 +189,15 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     getrusage(RUSAGE_SELF, &u0);
     const double cpu0 = u0.ru_utime.tv_sec + u0.ru_stime.tv_sec + 1e-6 * (u0.ru_utime.tv_usec + u0.ru_stime.tv_usec);
     const auto t0 = std::chrono::steady_clock::now();
-    const Series s = read_series(dir + "/series");
-    const Diagnosis d = diagnose(s);
+    Series s = read_series(dir + "/series");
+    Diagnosis d = diagnose(s);
+    double dem_s = 0;
+    if (*bsim == "dem") {
+      s.dem_case = repository_dem_case();
+      const auto td = std::chrono::steady_clock::now();
+      d.engine = std::make_shared<const EngineFit>(fit_with_dem(s, d, s.dem_case));
+      dem_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - td).count();
+    }
     write_diagnosis(s, d, dir + "/out");
     write_report(dir + "/out");
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -148,6 +212,10 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     std::cout << "bench diagnose: " << s.tests.size() << " recordings, " << d.before.n_points
               << " samples: wall " << sec << " s (read + diagnose + report), CPU "
               << cpu(RUSAGE_SELF) - cpu0 + cpu(RUSAGE_CHILDREN) << " s, 2 threads\n";
+    if (d.engine)
+      std::cout << "bench diagnose DEM route: " << d.engine->runs << " quasi-static DEM runs, wall " << dem_s
+                << " s (part of the wall above), " << dem_s / std::max(1L, d.engine->runs) * 2
+                << " s per run (2 threads)\n";
   });
 }
 

@@ -1,4 +1,5 @@
 #include "diagnose.h"
+#include "engine.h"
 
 #include <algorithm>
 #include <atomic>
@@ -478,8 +479,15 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
                   {"segment", m.segment}, {"description", m.description},
                   {"mean_residual_N", m.mean_residual_N}, {"z", m.z}});
   j["mismatch"] = mm;
-  j["fit_before"] = fit_json(d.before);
-  j["fit_after"] = fit_json(d.after);
+  if (d.engine) {
+    j["fit_before"] = fit_json(d.engine->before);
+    j["fit_after"] = fit_json(d.engine->after);
+    j["closed_form_fit_before"] = fit_json(d.before);
+    j["closed_form_fit_after"] = fit_json(d.after);
+  } else {
+    j["fit_before"] = fit_json(d.before);
+    j["fit_after"] = fit_json(d.after);
+  }
 
   // Parameters of the final model, physical units, with autocorrelation-inflated uncertainty.
   SeriesModel model(s, std::make_shared<ClosedFormBeam>(), d.after.mechanisms);
@@ -589,14 +597,29 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
   for (const auto& t : s.tests)
     for (const auto& r : t.recording.skipped) sk.push_back({{"file", t.file}, {"line", r.line}, {"reason", r.reason}});
   j["skipped_rows"] = {{"count", s.skipped_rows()}, {"rows", sk}};
-  j["simulation"] = {
-      {"engine", model.beam().name()},
-      {"rerun_with", d.after.mechanisms},
-      {"rmse_N", d.after.rmse},
-      {"note", "the fitted model is the closed-form simulation re-run with the named mechanisms "
-               "(Timoshenko with the fitted G for shear). FE (low G_LT) and DEM (deformable wall, "
-               "bond damping, support friction) re-runs plug in behind BeamSimulation/Mechanism and "
-               "are not available in this build"}};
+  if (d.engine) {
+    nlohmann::json sim = d.engine->to_json();
+    std::string named;
+    for (const auto& m : d.engine->modelled) named += (named.empty() ? "" : ", ") + m;
+    std::string absent;
+    for (const auto& m : d.engine->not_modelled) absent += (absent.empty() ? "" : ", ") + m;
+    sim["note"] = "fit before/after are the DEM straw's (" + std::to_string(d.engine->runs) + " quasi-static runs, " +
+                  std::to_string(d.engine->seconds) + " s): the baseline with every switch off" +
+                  (named.empty() ? std::string(", the final fit with nothing switched on")
+                                 : ", the final fit with " + named + " switched on inside the engine") +
+                  (absent.empty() ? std::string() : "; named but not in the engine (left out of its fit): " + absent) +
+                  "; the naming is the closed-form catalogue's (closed_form_fit_before/after)";
+    sim["closed_form"] = {{"engine", model.beam().name()}, {"rerun_with", d.after.mechanisms}, {"rmse_N", d.after.rmse}};
+    j["simulation"] = sim;
+  } else {
+    j["simulation"] = {
+        {"engine", model.beam().name()},
+        {"rerun_with", d.after.mechanisms},
+        {"rmse_N", d.after.rmse},
+        {"note", "the fitted model is the closed-form simulation re-run with the named mechanisms "
+                 "(Timoshenko with the fitted G for shear); [analysis] simulation = \"dem\" re-runs the "
+                 "baseline and the final fit with the DEM straw"}};
+  }
   j["seconds"] = d.seconds;
   nlohmann::json tests = nlohmann::json::array();
   for (const auto& t : s.tests)
@@ -615,7 +638,8 @@ void write_diagnosis(const Series& s, const Diagnosis& d, const std::string& out
     const auto& r = s.tests[j].recording;
     for (std::size_t i = 0; i < s.tests[j].analysed; ++i)
       c.rows.push_back({static_cast<double>(j), r.time_s[i], 1e3 * r.displacement_m[i], r.force_N[i],
-                        d.before.prediction[j][i], d.after.prediction[j][i]});
+                        d.engine ? d.engine->before.prediction[j][i] : d.before.prediction[j][i],
+                        d.engine ? d.engine->after.prediction[j][i] : d.after.prediction[j][i]});
   }
   write_csv((fs::path(out) / "curves.csv").string(), c);
 }

@@ -3,6 +3,7 @@
 // thresholds calibrated on synthetic null series), refit with it and report before and after.
 #pragma once
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -11,6 +12,8 @@
 #include "series.h"
 
 namespace straw::diagnosis {
+
+struct EngineFit;  // engine.h
 
 /// Selection thresholds.  The likelihood-ratio statistic of a mechanism must exceed
 /// lr_scale x chi2_{1 - alpha/8}(number of its parameters); `unexplained` is declared when the
@@ -83,6 +86,9 @@ struct Diagnosis {
   int structure_bins = 0;
   bool unexplained = false;
   double seconds = 0;
+  // [analysis] simulation = "dem": the baseline and the final fit re-run with the engine (engine.h);
+  // diagnosis.json's fit_before / fit_after and curves.csv are then the engine's.
+  std::shared_ptr<const EngineFit> engine;
 };
 
 Diagnosis diagnose(const Series& series, const DiagnoseOptions& options = {});

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "engine_synth.h"
 #include "synth.h"
 
 namespace straw::diagnosis {
@@ -23,6 +24,9 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   EvaluationResult r;
   r.classes = o.classes;
+  const bool engines = o.truth == "engines";
+  if (!engines && o.truth != "shared") throw std::invalid_argument("truth must be shared or engines, not " + o.truth);
+  if (r.classes.empty() && engines) r.classes = engine_truth_classes();
   if (r.classes.empty()) {
     r.classes.push_back("null");
     for (const auto& id : physics_ids()) r.classes.push_back(id);
@@ -45,8 +49,14 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
       so.seed = o.seed0 + 1000 * c + static_cast<unsigned long>(k);
       so.specimens = o.specimens;
       so.strength = o.strength;
-      const auto syn = synthesize(so);
-      const std::string dir = (fs::path(work) / (r.classes[c] + "_" + std::to_string(so.seed))).string();
+      EngineSynthOptions eo;
+      eo.mechanism = so.mechanism;
+      eo.seed = so.seed;
+      eo.specimens = so.specimens;
+      eo.dem_case = o.dem_case;
+      const auto syn = engines ? synthesize_from_engines(eo) : synthesize(so);
+      const std::string dir = (fs::path(work) / ((engines ? "engines_" : "") + r.classes[c] + "_" +
+                                                 std::to_string(so.seed))).string();
       write_series(syn, dir, "plain");
       const Series s = read_series(dir);  // through the reader, as a user's series would go
       const Diagnosis d = diagnose(s, o.diagnose);

@@ -21,6 +21,10 @@ struct EvaluationOptions {
   DiagnoseOptions diagnose;
   bool progress = false;
   bool exhaustive = false;  // CLI: sets diagnose.prune_after_first_step = false
+  // "shared": the generator of synth.h (the catalogue's forms); "engines": engine_synth.h (the
+  // DEM straw and other forms; classes default to engine_truth_classes()).
+  std::string truth = "shared";
+  std::string dem_case;  // engines: the DEM straw
 };
 
 struct EvaluationResult {

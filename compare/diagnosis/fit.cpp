@@ -151,29 +151,7 @@ int residual_df(const gsl_vector* x, void* data, gsl_matrix* J) {
 }
 
 void fill_statistics(const SeriesModel& model, FitResult& r) {
-  const Series& s = model.series();
-  r.prediction = model.predict(r.theta);
-  r.residual.assign(s.tests.size(), {});
-  r.noise.clear();
-  r.rss = 0;
-  r.loglik = 0;
-  r.n_points = 0;
-  for (std::size_t j = 0; j < s.tests.size(); ++j) {
-    auto& res = r.residual[j];
-    res.resize(s.tests[j].analysed);
-    for (std::size_t i = 0; i < res.size(); ++i) {
-      res[i] = s.tests[j].recording.force_N[i] - r.prediction[j][i];
-      r.rss += res[i] * res[i];
-    }
-    r.noise.push_back(fit_ar1(res));
-    r.loglik += r.noise.back().loglik;
-    r.n_points += res.size();
-  }
-  r.n_params = model.size();
-  r.rmse = std::sqrt(r.rss / static_cast<double>(r.n_points));
-  // BIC counts the model's parameters and the two noise parameters (rho, sigma) of every test.
-  const double k = static_cast<double>(r.n_params + 2 * s.tests.size());
-  r.bic = -2.0 * r.loglik + k * std::log(static_cast<double>(r.n_points));
+  diagnosis::fill_statistics(model.series(), model.predict(r.theta), model.size(), r);
 }
 
 }  // namespace
@@ -291,6 +269,32 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   gsl_vector_free(x0);
   gsl_multifit_nlinear_free(w);
   return r;
+}
+
+void fill_statistics(const Series& s, std::vector<std::vector<double>> prediction, std::size_t n_params,
+                     FitResult& r) {
+  r.prediction = std::move(prediction);
+  r.residual.assign(s.tests.size(), {});
+  r.noise.clear();
+  r.rss = 0;
+  r.loglik = 0;
+  r.n_points = 0;
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    auto& res = r.residual[j];
+    res.resize(s.tests[j].analysed);
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      res[i] = s.tests[j].recording.force_N[i] - r.prediction[j][i];
+      r.rss += res[i] * res[i];
+    }
+    r.noise.push_back(fit_ar1(res));
+    r.loglik += r.noise.back().loglik;
+    r.n_points += res.size();
+  }
+  r.n_params = n_params;
+  r.rmse = std::sqrt(r.rss / static_cast<double>(r.n_points));
+  // BIC counts the model's parameters and the two noise parameters (rho, sigma) of every test.
+  const double k = static_cast<double>(r.n_params + 2 * s.tests.size());
+  r.bic = -2.0 * r.loglik + k * std::log(static_cast<double>(r.n_points));
 }
 
 }  // namespace straw::diagnosis

@@ -52,6 +52,11 @@ std::vector<double> baseline_start(const SeriesModel& model);
 FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
                     const FitOptions& options = {});
 
+/// Residuals, AR(1) noise, log-likelihood, RMSE and BIC of predictions (per test, analysed samples)
+/// with n_params fitted parameters: the statistics of every fit, whichever simulation predicted.
+void fill_statistics(const Series& s, std::vector<std::vector<double>> prediction, std::size_t n_params,
+                     FitResult& r);
+
 /// Evaluate a model at theta without fitting (statistics as in fit_model, no covariance).
 FitResult evaluate_model(const SeriesModel& model, const std::vector<double>& theta);
 

@@ -467,6 +467,8 @@ class SeatingToe : public Mechanism {
   double upper_ = 1e-3;
 };
 
+constexpr double kDefaultStickFraction = 0.02;  // of a test's travel (support_friction)
+
 class SupportFriction : public Mechanism {
  public:
   std::string id() const override { return "support_friction"; }
@@ -509,6 +511,33 @@ class SupportFriction : public Mechanism {
     const double d = delta - st.delta;
     if (d == 0) return;
     const double a = std::min(1.0, std::abs(d) / c.slip_length);
+    st.slip += ((d > 0 ? 1.0 : -1.0) - st.slip) * a;
+  }
+};
+
+// The same end moments with the stick displacement of the reversal fitted: a contact that sticks
+// longer (Mindlin's partial slip: the tangential stiffness of the support contacts) rounds the
+// reversal over more of the travel.
+class SupportFrictionStick : public SupportFriction {
+ public:
+  std::string id() const override { return "support_friction_stick"; }
+  std::string physics() const override { return "support_friction"; }
+  std::string form() const override {
+    return "end moments mu (F/2)(D/2) reversing with the sliding direction, the reversal over a fitted "
+           "stick displacement (a fraction of each test's travel)";
+  }
+  std::vector<ParameterSpec> parameters() const override {
+    auto p = SupportFriction::parameters();
+    p.push_back({"stick_fraction_of_travel", Transform::log_bounded, 1.0, 1.0, 0.002, 0.3,
+                 "the reversal between 0.2 % and 30 % of the test's travel"});
+    return p;
+  }
+  std::vector<std::vector<double>> starts(const Series&) const override { return {{0.05, 0.02}, {0.2, 0.06}}; }
+  void advance(State& st, double delta, double, const TestContext& c, const double* p) const override {
+    const double d = delta - st.delta;
+    if (d == 0) return;
+    const double slip = c.slip_length / kDefaultStickFraction * p[1];
+    const double a = std::min(1.0, std::abs(d) / slip);
     st.slip += ((d > 0 ? 1.0 : -1.0) - st.slip) * a;
   }
 };
@@ -691,7 +720,7 @@ class Damage : public Mechanism {
 const std::vector<std::string>& mechanism_ids() {
   static const std::vector<std::string> ids{
       "shear_deformation", "shear_deformation_one_G", "local_indentation",
-      "load_train_compliance", "seating_toe", "support_friction", "viscoelasticity",
+      "load_train_compliance", "seating_toe", "support_friction", "support_friction_stick", "viscoelasticity",
       "large_deflection", "damage"};
   return ids;
 }
@@ -710,6 +739,7 @@ std::unique_ptr<Mechanism> make_mechanism(const std::string& id) {
   if (id == "load_train_compliance") return std::make_unique<LoadTrainCompliance>();
   if (id == "seating_toe") return std::make_unique<SeatingToe>();
   if (id == "support_friction") return std::make_unique<SupportFriction>();
+  if (id == "support_friction_stick") return std::make_unique<SupportFrictionStick>();
   if (id == "viscoelasticity") return std::make_unique<Viscoelasticity>();
   if (id == "large_deflection") return std::make_unique<LargeDeflection>();
   if (id == "damage") return std::make_unique<Damage>();
@@ -780,7 +810,7 @@ std::vector<double> SeriesModel::predict_test(const std::vector<double>& theta, 
   c.k = 1.0 / beam_->compliance(c.span, sp.section, c.E, G);
   double umax = 0;
   for (std::size_t i = 0; i < n; ++i) umax = std::max(umax, std::abs(u[i] - u[0]));
-  c.slip_length = std::max(1e-7, 0.02 * umax);
+  c.slip_length = std::max(1e-7, kDefaultStickFraction * umax);
 
   const double u0 = 1e-3 * theta[offset_param(j)];
   const Mechanism* contact = nullptr;

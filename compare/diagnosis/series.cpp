@@ -154,7 +154,27 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     fraction = a->number_or("end_at_force_fraction", 1.0, unit_interval_open_closed);
     if (fraction < 1.0 && !after_peak)
       a->fail("end_at_force_fraction", "needs exclude_after_peak = true");
+    s.simulation = a->choice_or("simulation", {"beam", "fe", "dem"}, "beam");
+    if (s.simulation == "fe")
+      a->fail("simulation", "\"fe\" is not available: the diagnosis re-runs the closed-form beam (\"beam\") or the "
+                            "DEM straw (\"dem\"); the FE tube is not behind it yet");
+    if (a->has("dem_case")) {
+      if (s.simulation != "dem") a->fail("dem_case", "only with simulation = \"dem\"");
+      fs::path p = a->string("dem_case");
+      if (p.is_relative()) p = folder / p;
+      if (!fs::exists(p)) a->fail("dem_case", "DEM case file not found: " + p.string());
+      s.dem_case = p.string();
+    }
     a->finish();
+  }
+
+  if (s.simulation == "dem" && s.dem_case.empty()) {
+    const fs::path repo = repository_root(folder);
+    const fs::path p = repo.empty() ? fs::path() : repo / "cases/paper/bending.toml";
+    if (p.empty() || !fs::exists(p))
+      root.table("analysis").fail("simulation", "no [analysis] dem_case and no repository (.git) with "
+                                                "cases/paper/bending.toml above " + folder.string());
+    s.dem_case = p.string();
   }
 
   std::set<std::string> ids;

@@ -7,7 +7,10 @@
 //               force maximum, the post-failure part is reported as excluded),
 //               end_at_force_fraction (0 < f <= 1, default 1: monotone tests end at the first
 //               sample reaching f x their maximum force, e.g. 0.8 for the pre-yield part),
-//               skip_bad_rows
+//               skip_bad_rows, simulation = "beam" (closed form, default) | "dem" (the baseline and
+//               the final fit re-run with the DEM straw, engine.h) | "fe" (refused: not available),
+//               dem_case (the DEM case file, relative to the series folder; default the
+//               repository's cases/paper/bending.toml)
 //   [[specimen]] id, outer_diameter_mm (in the loading direction), wall_thickness_mm (absent or 0:
 //               solid), length_mm (absent or 0: not recorded), optional width_mm (solid ellipse: diameter across the load)
 //   [[test]]    specimen, file, span_mm, indenter_diameter_mm (0: not known),
@@ -71,6 +74,8 @@ struct Series {
   std::vector<SpecimenInfo> specimens;
   std::vector<TestInfo> tests;
   std::vector<std::vector<std::size_t>> tests_of_specimen;  // in run order
+  std::string simulation = "beam";  // [analysis] simulation: "beam" (closed form) | "dem" (engine.h)
+  std::string dem_case;             // [analysis] dem_case: the DEM straw of the "dem" route
   std::size_t skipped_rows() const;
 };
 

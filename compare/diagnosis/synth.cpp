@@ -15,22 +15,10 @@ namespace straw::diagnosis {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Rng {
-  explicit Rng(unsigned long seed) : r(gsl_rng_alloc(gsl_rng_mt19937)) { gsl_rng_set(r, seed); }
-  ~Rng() { gsl_rng_free(r); }
-  Rng(const Rng&) = delete;
-  Rng& operator=(const Rng&) = delete;
-  double uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
-  double normal(double sd) { return gsl_ran_gaussian(r, sd); }
-  gsl_rng* r;
-};
-
-struct Waypoint {
-  double target_m;       // crosshead position to move to
-  double hold_s = 0;     // > 0: hold instead of moving
-};
+SynthRng::SynthRng(unsigned long seed) : r(gsl_rng_alloc(gsl_rng_mt19937)) { gsl_rng_set(r, seed); }
+SynthRng::~SynthRng() { gsl_rng_free(r); }
+double SynthRng::uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
+double SynthRng::normal(double sd) { return gsl_ran_gaussian(r, sd); }
 
 // Crosshead history: piecewise-linear moves at `speed` and holds, sampled at `rate`.
 void sample_history(const std::vector<Waypoint>& path, double speed, double rate, Recording& r) {
@@ -52,11 +40,19 @@ void sample_history(const std::vector<Waypoint>& path, double speed, double rate
   }
 }
 
-}  // namespace
+void add_load_cell_noise(Recording& r, SynthRng& rng) {
+  const double rho = rng.uniform(0.5, 0.9), marginal = rng.uniform(0.004, 0.010);
+  const double innov = marginal * std::sqrt(1 - rho * rho);
+  double a = rng.normal(marginal);
+  for (auto& f : r.force_N) {
+    a = rho * a + rng.normal(innov);
+    f = std::round((f + a + rng.normal(0.002)) / 0.005) * 0.005;
+  }
+}
 
 SynthSeries synthesize(const SynthOptions& o) {
   const bool null = o.mechanism == "null";
-  Rng rng(o.seed);
+  SynthRng rng(o.seed);
   const double m = o.magnitude >= 0 ? std::min(1.0, o.magnitude) : rng.uniform(0, 1);
   const double eps_max = 0.015;
   const double length = 81e-3;
@@ -190,15 +186,7 @@ SynthSeries synthesize(const SynthOptions& o) {
   }
 
   // Load-cell noise: AR(1) (drift, electronics) + white, quantised to 5 mN.
-  for (auto& t : truth_series.tests) {
-    const double rho = rng.uniform(0.5, 0.9), marginal = rng.uniform(0.004, 0.010);
-    const double innov = marginal * std::sqrt(1 - rho * rho);
-    double a = rng.normal(marginal);
-    for (auto& f : t.recording.force_N) {
-      a = rho * a + rng.normal(innov);
-      f = std::round((f + a + rng.normal(0.002)) / 0.005) * 0.005;
-    }
-  }
+  for (auto& t : truth_series.tests) add_load_cell_noise(t.recording, rng);
 
   SynthSeries out;
   out.series = truth_series;

@@ -10,6 +10,7 @@
 // load cell gives: AR(1)-correlated noise plus white noise, quantised, on a preload.
 #pragma once
 
+#include <gsl/gsl_rng.h>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -37,6 +38,27 @@ struct SynthSeries {
 SynthSeries synthesize(const SynthOptions& options);
 /// Write series.toml, the recordings and truth.json (kept apart from what diagnose reads).
 void write_series(const SynthSeries& s, const std::string& dir, const std::string& format);
+
+// Shared by the generators (synth.cpp, engine_synth.cpp).
+struct SynthRng {  // GSL's Mersenne twister
+  explicit SynthRng(unsigned long seed);
+  ~SynthRng();
+  SynthRng(const SynthRng&) = delete;
+  SynthRng& operator=(const SynthRng&) = delete;
+  double uniform(double a, double b);
+  double normal(double sd);
+  gsl_rng* r;
+};
+struct Waypoint {
+  double target_m;     // crosshead position to move to
+  double hold_s = 0;   // > 0: hold instead of moving
+};
+/// Crosshead history: piecewise-linear moves at `speed` and holds, sampled at `rate`, the
+/// displacement quantised to the encoder's 0.1 um.
+void sample_history(const std::vector<Waypoint>& path, double speed, double rate, Recording& r);
+/// Load-cell noise on a recording's force: AR(1) (rho 0.5-0.9, 4-10 mN marginal) + 2 mN white,
+/// quantised to 5 mN.
+void add_load_cell_noise(Recording& r, SynthRng& rng);
 
 std::string to_bluehill_csv(const Recording& r);
 std::string to_semicolon_csv(const Recording& r);

@@ -140,6 +140,38 @@ DemBendingCase with_max_indenter_travel(const DemBendingCase& c, double travel_m
   return v;
 }
 
+DemBendingCase with_straw_steel_friction(const DemBendingCase& c, double static_friction, double rolling_friction) {
+  if (!(static_friction >= 0) || !(rolling_friction >= 0))
+    throw std::invalid_argument("straw-steel friction coefficients must be >= 0");
+  DemBendingCase v = with_own_settings(c);
+  v.model->straw_steel.static_friction = static_friction;
+  v.model->straw_steel.rolling_friction = rolling_friction;
+  return v;
+}
+
+DemBendingCase with_straw_contact_shear_modulus(const DemBendingCase& c, double shear_modulus_Pa) {
+  if (!(shear_modulus_Pa > 0)) throw std::invalid_argument("contact shear modulus must be > 0");
+  DemBendingCase v = with_own_settings(c);
+  v.model->straw.shear_modulus_Pa = shear_modulus_Pa;
+  return v;
+}
+
+DemBendingCase with_quasi_static_increment(const DemBendingCase& c, double increment_m) {
+  if (!(increment_m > 0)) throw std::invalid_argument("quasi-static increment must be > 0");
+  DemBendingCase v = with_own_settings(c);
+  v.solver->quasi_static_increment_m = increment_m;
+  v.solver->record_every_m = increment_m;
+  return v;
+}
+
+DemBendingCase with_unloading(const DemBendingCase& c) {
+  if (c.solver->method != SolverMethod::quasi_static)
+    throw std::invalid_argument("unloading is available on the quasi-static route only");
+  DemBendingCase v = with_own_settings(c);
+  v.solver->unload_after_loading = true;
+  return v;
+}
+
 std::string topology_name(const DemBendingCase& c) { return to_string(c.model->topology); }
 std::string bond_pairing_name(const DemBendingCase& c) { return to_string(c.model->pairing); }
 std::string table1_moduli_name(const DemBendingCase& c) { return to_string(c.model->table1_moduli); }

@@ -507,6 +507,35 @@ void ThreePointBending::load_quasi_static(DemBendingResult& r, const RunOptions&
   r.loading_time_s = ind_disp / speed_;
 }
 
+void ThreePointBending::unload_quasi_static(DemBendingResult& r) {
+  System& s = system_;
+  QuasiStaticSolver& qs = *quasi_static_;
+  const SolverSettings& so = *case_.solver;
+  const double increment = so.quasi_static_increment_m ? *so.quasi_static_increment_m : so.record_every_m;
+  const long loading_increments = r.increments;
+  r.unloading_from = r.force_N.size();
+  for (long k = 1; k <= loading_increments; ++k) {
+    IncrementStats st;
+    try {
+      st = qs.move_wall(indenter_, Vec3(0, 0, increment));
+    } catch (const LossOfEquilibrium& e) {
+      r.stopped_early = std::string("unloading: ") + e.what();
+      break;
+    }
+    ++r.increments;
+    const double ind_disp = static_cast<double>(loading_increments - k) * increment;
+    const double defl = raw_deflection() - baseline_;
+    const double force = s.walls[indenter_].force.z();
+    if (!std::isfinite(defl) || !std::isfinite(force))
+      throw NumericalError(case_.source + ": quasi-static route: the equilibrium is not finite on unloading");
+    r.newton_iterations_max = std::max(r.newton_iterations_max, st.iterations);
+    // The recorded time runs on: loading time plus the unloading travel at the same speed.
+    record(r, (static_cast<double>(loading_increments + k) * increment) / speed_, ind_disp, defl, force, st.iterations);
+    if (force <= 0) break;  // the indenter has left the straw
+  }
+  r.newton_iterations_total = qs.total_iterations();
+}
+
 void ThreePointBending::evaluate(DemBendingResult& r) const {
   // Eq. 6-7: least-squares slope of force against deflection up to the evaluation deflection.
   // The window's end, with room for rounding: a point recorded at k x increment = d_eval exactly
@@ -651,6 +680,7 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   if (vtk_total > 0 && vtk_written < vtk_total) write_snapshot();
   r.broken_bonds = s.broken_bonds;
   evaluate(r);
+  if (quasi_static_ && so.unload_after_loading) unload_quasi_static(r);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!opt.output_dir.empty()) write_outputs(r, opt.output_dir);
   return r;

@@ -52,6 +52,8 @@ class ThreePointBending {
   /// The two loading routes: record the curve until the stop deflection.
   void load_explicit(DemBendingResult& r, const RunOptions& opt, const Snapshot& snapshot);
   void load_quasi_static(DemBendingResult& r, const RunOptions& opt, const Snapshot& snapshot);
+  /// with_unloading: move the indenter back to its start (or until the force vanishes), recording.
+  void unload_quasi_static(DemBendingResult& r);
   void record(DemBendingResult& r, double time, double indenter_displacement, double deflection, double force,
               int iterations) const;
   void note_breakage(DemBendingResult& r, Breakage& b, double deflection, double force) const;

@@ -6,3 +6,4 @@ straw_add_test(test_diagnosis_diagnose SOURCES test_diagnose.cpp LIBS straw_diag
 straw_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBS straw_diagnosis LABELS slow)
 straw_add_test(test_diagnosis_brace_root SOURCES test_brace_root.cpp LIBS straw_diagnosis LABELS slow)
 straw_add_test(test_diagnosis_blind_forms SOURCES test_blind_forms.cpp LIBS straw_diagnosis LABELS slow)
+straw_add_test(test_diagnosis_engine SOURCES test_engine.cpp LIBS straw_diagnosis LABELS slow)

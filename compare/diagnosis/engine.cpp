@@ -1,0 +1,385 @@
+// The DEM route of the diagnosis (engine.h): the one file of compare/diagnosis that meets dem/,
+// through dem/dem_bending_test.h only.
+#include "engine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
+#include <stdexcept>
+#include <thread>
+
+#include "diagnose.h"
+#include "dem/dem_bending_test.h"
+#include "model.h"
+
+namespace straw::diagnosis {
+
+DemStraw::DemStraw(const std::string& case_path)
+    : path_(case_path),
+      base_(std::make_shared<const dem::DemBendingCase>(
+          dem::with_method(dem::load_dem_bending_case(case_path), "quasi_static"))) {}
+
+DemStraw::~DemStraw() = default;
+
+EngineCurve DemStraw::run(const Series& s, std::size_t test, double E_Pa, const DemPhysics& p, double travel_m) const {
+  const TestInfo& t = s.tests[test];
+  return run(t.span_m, t.indenter_diameter_m, s.specimens[t.specimen].section, E_Pa, p, travel_m);
+}
+
+EngineCurve DemStraw::run(double span_m, double indenter_diameter_m, const Section& section, double E_Pa,
+                          const DemPhysics& p, double travel_m) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  dem::DemBendingCase c = dem::with_straw_steel_friction(*base_, p.friction, 0.0);
+  c = dem::with_straw_contact_shear_modulus(c, p.contact_G_Pa > 0 ? p.contact_G_Pa : kStiffContact_Pa);
+  c.rig.span_m = span_m;
+  if (indenter_diameter_m > 0) c.rig.indenter_diameter_m = indenter_diameter_m;
+  // Eq. 7 of the engine's own reading (not used here: the diagnosis reads the curve).
+  c.specimen.outer_diameter_m = section.depth_m;
+  c.specimen.wall_thickness_m = section.hollow() ? section.wall_m : section.depth_m / 2;
+  const double EI = E_Pa * section.second_moment();
+  if (p.axis_topology) {
+    // Shear: Timoshenko's k G A with Cowper's k (as the closed form), G = E / (E/G); off: shear-rigid
+    // (shear compliance 0.1 % of the bending compliance at this span: L/(4 GA) = 1e-3 L^3/(48 EI)).
+    c = dem::with_topology(c, "axis");
+    const double GA = p.E_over_G > 0 ? section.shear_coefficient(0.3) * (E_Pa / p.E_over_G) * section.area()
+                                     : 12.0 * EI / (1e-3 * span_m * span_m);
+    c.bond = dem::bond_parameters_for_beam(c, EI, GA);
+  } else {
+    if (p.E_over_G > 0) throw std::invalid_argument("DEM straw: shear is switched on in the axis topology only");
+    // The case's own bond network scaled to E I (k_nb and k_tb by one factor, as the calibration's
+    // closed-form route does).
+    const double scale = EI / dem::bond_network_beam(c).EI_Nm2;
+    c.bond.normal_stiffness_per_area_N_per_m3 *= scale;
+    c.bond.shear_stiffness_per_area_N_per_m3 *= scale;
+  }
+  // No bond may break: damage is not among the physics this route switches on.
+  c.bond.critical_normal_stress_Pa = 1e15;
+  c.bond.critical_shear_stress_Pa = 1e15;
+  // The run stops when the centreline reaches 1.2 x the evaluation deflection; the indenter has
+  // then travelled at least as far (contacts in series).
+  c.evaluation.deflection_m = travel_m / 1.2;
+  c = dem::with_quasi_static_increment(c, travel_m / 80.0);
+  c = dem::with_max_indenter_travel(c, 20.0 * travel_m + 2e-3);
+  c = dem::with_unloading(c);
+  const dem::DemBendingResult r = dem::run_dem_bending_test(c);
+  EngineCurve out;
+  out.travel_m = r.indenter_displacement_m;
+  out.force_N = r.force_N;
+  out.unloading_from = r.unloading_from > 0 ? r.unloading_from : r.force_N.size();
+  ++runs_;
+  micros_ += static_cast<long>(1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return out;
+}
+
+namespace {
+
+// Linear interpolation on increasing xs; beyond the last point along the last chord.
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  if (xs.empty()) return 0;
+  if (xs.size() == 1 || x <= xs.front()) return ys.front();
+  auto it = std::upper_bound(xs.begin(), xs.end(), x);
+  std::size_t k = static_cast<std::size_t>(it - xs.begin());
+  if (k >= xs.size()) k = xs.size() - 1;
+  const double a = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+  return ys[k - 1] + a * (ys[k] - ys[k - 1]);
+}
+
+}  // namespace
+
+std::vector<double> force_history(const EngineCurve& c, const std::vector<double>& x) {
+  const std::size_t uf = std::min(c.unloading_from, c.force_N.size());
+  std::vector<double> lx(c.travel_m.begin(), c.travel_m.begin() + static_cast<long>(uf));
+  std::vector<double> lf(c.force_N.begin(), c.force_N.begin() + static_cast<long>(uf));
+  // Unloading branch in increasing travel, from the peak down.
+  std::vector<double> ux, uy;
+  if (uf > 0 && uf < c.force_N.size()) {
+    for (std::size_t k = c.force_N.size(); k-- > uf - 1;) {
+      if (!ux.empty() && c.travel_m[k] <= ux.back()) continue;
+      ux.push_back(c.travel_m[k]);
+      uy.push_back(std::max(0.0, c.force_N[k]));
+    }
+  }
+  const double X = lx.empty() ? 0 : lx.back();
+  const double LX = lf.empty() ? 0 : lf.back();
+  auto L = [&](double v) { return interpolate(lx, lf, v); };
+  auto U_from = [&](double xp, double v) {
+    if (ux.size() < 2 || xp <= 0 || LX <= 0) return L(v);  // no unloading branch: elastic
+    const double q = v * X / xp;
+    const double f = q <= ux.front() ? (ux.front() > 0 ? uy.front() * std::max(0.0, q) / ux.front() : uy.front())
+                                     : interpolate(ux, uy, q);
+    return L(xp) / LX * f;
+  };
+  enum class Mode { loading, unloading, reloading } mode = Mode::loading;
+  std::vector<double> F(x.size(), 0.0);
+  double xp = 0, prev_x = 0, prev_F = 0, rev_x = 0, rev_F = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double v = std::max(0.0, x[i]);
+    double f;
+    if (v >= xp) {
+      mode = Mode::loading;
+      xp = v;
+      f = L(v);
+    } else if (v < prev_x - 1e-12) {
+      mode = Mode::unloading;
+      f = std::min(prev_F, U_from(xp, v));
+    } else if (v > prev_x + 1e-12) {
+      if (mode == Mode::unloading) {
+        mode = Mode::reloading;
+        rev_x = prev_x;
+        rev_F = prev_F;
+      }
+      f = xp > rev_x ? rev_F + (L(xp) - rev_F) * (v - rev_x) / (xp - rev_x) : L(v);
+    } else {
+      f = prev_F;  // hold
+    }
+    F[i] = std::max(0.0, f);
+    prev_x = v;
+    prev_F = F[i];
+  }
+  return F;
+}
+
+namespace {
+
+// Physics of the catalogue the DEM route switches on inside the engine, with its engine parameter:
+// the transform's range and how a value is set.
+struct EnginePhysics {
+  std::string physics, parameter, range_reason;
+  double lower, upper;  // physical range
+  bool log;             // searched in ln
+  void (*set)(DemPhysics&, double);
+};
+
+const std::vector<EnginePhysics>& engine_physics() {
+  static const std::vector<EnginePhysics> table{
+      {"shear_deformation", "E_over_G", "G positive and below the isotropic bound (E/G >= 2.6); published straw 9-25",
+       2.6, 100, true, [](DemPhysics& p, double v) { p.E_over_G = v; }},
+      {"local_indentation", "contact_shear_modulus_MPa",
+       "Hertz straw-steel contacts from 0.1 MPa (Table 1 prints 1 MPa) to the baseline's 10 GPa", 1e5, kStiffContact_Pa,
+       true, [](DemPhysics& p, double v) { p.contact_G_Pa = v; }},
+      {"support_friction", "straw_steel_friction", "Coulomb coefficient in [0, 1.5] (Table 1: 0.8)", 0.0, 1.5, false,
+       [](DemPhysics& p, double v) { p.friction = v; }},
+  };
+  return table;
+}
+
+struct Route {
+  const Series& s;
+  const DemStraw& engine;
+  unsigned threads;
+  std::vector<double> u0_mm;  // per test
+  std::vector<std::vector<double>> travel;  // per test, per analysed sample
+  std::vector<double> peak;                 // per test
+
+  void set_offsets(const std::vector<double>& u0) {
+    u0_mm = u0;
+    travel.assign(s.tests.size(), {});
+    peak.assign(s.tests.size(), 0);
+    for (std::size_t j = 0; j < s.tests.size(); ++j) {
+      const auto& t = s.tests[j];
+      travel[j].resize(t.analysed);
+      for (std::size_t i = 0; i < t.analysed; ++i) {
+        travel[j][i] = std::max(0.0, t.recording.displacement_m[i] - 1e-3 * u0_mm[j]);
+        peak[j] = std::max(peak[j], travel[j][i]);
+      }
+    }
+  }
+
+  // Engine forces of every test at moduli E (per specimen) and physics p; the runs in parallel.
+  std::vector<std::vector<double>> predict(const std::vector<double>& E, const DemPhysics& p) const {
+    std::vector<std::vector<double>> F(s.tests.size());
+    std::atomic<std::size_t> next{0};
+    std::vector<std::string> errors(s.tests.size());
+    auto work = [&] {
+      for (std::size_t j; (j = next++) < s.tests.size();) {
+        try {
+          const EngineCurve c = engine.run(s, j, E[s.tests[j].specimen], p, 1.02 * peak[j] + 1e-6);
+          F[j] = force_history(c, travel[j]);
+        } catch (const std::exception& e) {
+          errors[j] = e.what();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned k = 1; k < std::max(1u, threads); ++k) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+    for (std::size_t j = 0; j < s.tests.size(); ++j)
+      if (!errors[j].empty())
+        throw std::runtime_error("DEM route, test " + s.tests[j].id + ": " + errors[j]);
+    return F;
+  }
+
+  // Least-squares scale per specimen of the engine forces (the straw's response is linear in its
+  // bond stiffnesses while the contacts are stiff; with soft contacts a re-run follows).
+  std::vector<double> scales(const std::vector<std::vector<double>>& F) const {
+    std::vector<double> num(s.specimens.size(), 0), den(s.specimens.size(), 0);
+    for (std::size_t j = 0; j < s.tests.size(); ++j)
+      for (std::size_t i = 0; i < F[j].size(); ++i) {
+        num[s.tests[j].specimen] += s.tests[j].recording.force_N[i] * F[j][i];
+        den[s.tests[j].specimen] += F[j][i] * F[j][i];
+      }
+    std::vector<double> k(s.specimens.size(), 1.0);
+    for (std::size_t i = 0; i < k.size(); ++i)
+      if (den[i] > 0 && num[i] > 0) k[i] = num[i] / den[i];
+    return k;
+  }
+
+  double rss_scaled(const std::vector<std::vector<double>>& F, const std::vector<double>& k) const {
+    double r = 0;
+    for (std::size_t j = 0; j < s.tests.size(); ++j)
+      for (std::size_t i = 0; i < F[j].size(); ++i) {
+        const double e = s.tests[j].recording.force_N[i] - k[s.tests[j].specimen] * F[j][i];
+        r += e * e;
+      }
+    return r;
+  }
+
+  // Moduli refitted: scale, re-run, scale again (the second scale is within 1e-3 of 1 on stiff contacts).
+  std::vector<std::vector<double>> refit_moduli(std::vector<double>& E, const DemPhysics& p) const {
+    for (int pass = 0; pass < 2; ++pass) {
+      const auto k = scales(predict(E, p));
+      for (std::size_t i = 0; i < E.size(); ++i) E[i] *= k[i];
+    }
+    return predict(E, p);
+  }
+};
+
+}  // namespace
+
+EngineFit fit_with_dem(const Series& s, const Diagnosis& d, const std::string& case_path, unsigned threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DemStraw engine(case_path);
+  Route route{s, engine, threads, {}, {}, {}};
+  EngineFit out;
+  out.engine = "dem (quasi-static route, " + case_path + ")";
+  if (std::find(d.missing_physics.begin(), d.missing_physics.end(), "shear_deformation") != d.missing_physics.end())
+    out.engine += ", axis topology (shear)";
+  out.case_path = case_path;
+
+  // Baseline: the engine straw with every switch off, moduli refitted; offsets of the closed-form baseline.
+  const std::size_t ns = s.specimens.size(), nt = s.tests.size();
+  std::vector<double> u0(nt);
+  for (std::size_t j = 0; j < nt; ++j) u0[j] = d.before.theta[ns + j];
+  route.set_offsets(u0);
+  std::vector<double> E(ns);
+  for (std::size_t i = 0; i < ns; ++i) E[i] = 1e9 * std::exp(d.before.theta[i]);
+  // Shear is switched on in the axis straw (DemPhysics::axis_topology): then so is the baseline.
+  DemPhysics base;
+  base.axis_topology = std::find(d.missing_physics.begin(), d.missing_physics.end(), "shear_deformation") !=
+                       d.missing_physics.end();
+  fill_statistics(s, route.refit_moduli(E, base), ns + nt, out.before);
+  out.before.mechanisms = {};
+  out.before.converged = true;
+  out.before.status = "DEM baseline: moduli refitted (two least-squares scales with re-runs)";
+  out.E_before_Pa = E;
+
+  // Final: the named physics the engine has, switched on and fitted one after the other.
+  for (std::size_t j = 0; j < nt; ++j) u0[j] = d.after.theta[ns + j];
+  route.set_offsets(u0);
+  for (std::size_t i = 0; i < ns; ++i) E[i] = 1e9 * std::exp(d.after.theta[i]);
+  DemPhysics phys = base;
+  nlohmann::json params = nlohmann::json::object();
+  std::size_t extra = 0;
+  for (const auto& ph : d.missing_physics) {
+    if (ph == "unexplained") continue;
+    auto it = std::find_if(engine_physics().begin(), engine_physics().end(),
+                           [&](const EnginePhysics& e) { return e.physics == ph; });
+    if (it == engine_physics().end()) {
+      out.not_modelled.push_back(ph);
+      continue;
+    }
+    out.modelled.push_back(ph);
+    ++extra;
+    const EnginePhysics& ep = *it;
+    const double zl = ep.log ? std::log(ep.lower) : ep.lower, zu = ep.log ? std::log(ep.upper) : ep.upper;
+    auto value = [&](double z) { return ep.log ? std::exp(z) : z; };
+    int calls = 0;
+    auto objective = [&](double z) {
+      DemPhysics p = phys;
+      ep.set(p, value(z));
+      const auto F = route.predict(E, p);
+      ++calls;
+      return route.rss_scaled(F, route.scales(F));
+    };
+    // Bracket on a grid of 6 points over the range, then Brent between the best point's neighbours.
+    const int grid = 6;
+    std::vector<double> zs(grid), fs(grid);
+    for (int g = 0; g < grid; ++g) {
+      zs[g] = zl + (zu - zl) * g / (grid - 1.0);
+      fs[g] = objective(zs[g]);
+    }
+    const int b = static_cast<int>(std::min_element(fs.begin(), fs.end()) - fs.begin());
+    double z_best = zs[b];
+    bool on_bound = b == 0 || b == grid - 1;
+    if (!on_bound) {
+      struct Ctx { decltype(objective)* f; } ctx{&objective};
+      gsl_function fn;
+      fn.function = [](double z, void* c) { return (*static_cast<Ctx*>(c)->f)(z); };
+      fn.params = &ctx;
+      gsl_min_fminimizer* m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+      gsl_error_handler_t* old = gsl_set_error_handler_off();
+      if (gsl_min_fminimizer_set_with_values(m, &fn, zs[b], fs[b], zs[b - 1], fs[b - 1], zs[b + 1], fs[b + 1]) ==
+          GSL_SUCCESS) {
+        for (int it2 = 0; it2 < 12; ++it2) {
+          if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
+          const double a = gsl_min_fminimizer_x_lower(m), c = gsl_min_fminimizer_x_upper(m);
+          if (gsl_min_test_interval(a, c, 0.005 * (zu - zl), 0.0) == GSL_SUCCESS) break;
+        }
+        z_best = gsl_min_fminimizer_x_minimum(m);
+      }
+      gsl_set_error_handler(old);
+      gsl_min_fminimizer_free(m);
+    }
+    ep.set(phys, value(z_best));
+    const double shown = ep.physics == "local_indentation" ? value(z_best) * 1e-6 : value(z_best);
+    params[ph] = {{"parameter", ep.parameter},
+                  {"value", shown},
+                  {"physical_range", {ep.physics == "local_indentation" ? ep.lower * 1e-6 : ep.lower,
+                                      ep.physics == "local_indentation" ? ep.upper * 1e-6 : ep.upper}},
+                  {"range_reason", ep.range_reason},
+                  {"on_bound", on_bound},
+                  {"objective_calls", calls},
+                  {"search", "grid of 6 over the range" + std::string(ep.log ? " in ln" : "") +
+                                 ", then Brent (GSL) between the best point's neighbours; moduli as a "
+                                 "least-squares scale per specimen at every call"}};
+  }
+  fill_statistics(s, route.refit_moduli(E, phys), ns + nt + extra, out.after);
+  out.after.mechanisms = out.modelled;
+  out.after.converged = true;
+  out.after.status = "DEM with the named physics switched on; moduli refitted with re-runs";
+  out.E_after_Pa = E;
+  out.physics = phys;
+  out.parameters = params;
+  out.runs = engine.runs();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+nlohmann::json EngineFit::to_json() const {
+  auto fit = [](const FitResult& f) {
+    return nlohmann::json{{"rmse_N", f.rmse}, {"bic", f.bic}, {"log_likelihood", f.loglik},
+                          {"points", f.n_points}, {"parameters", f.n_params}, {"status", f.status}};
+  };
+  nlohmann::json E = nlohmann::json::array();
+  for (std::size_t i = 0; i < E_after_Pa.size(); ++i)
+    E.push_back({{"E_baseline_GPa", E_before_Pa[i] * 1e-9}, {"E_GPa", E_after_Pa[i] * 1e-9}});
+  return {{"engine", engine},
+          {"case", case_path},
+          {"modelled_inside_engine", modelled},
+          {"named_but_not_in_engine", not_modelled},
+          {"fit_before", fit(before)},
+          {"fit_after", fit(after)},
+          {"modulus", E},
+          {"parameters", parameters},
+          {"model_runs", runs},
+          {"seconds", seconds},
+          {"baseline",
+           "the case's straw (units, bond network, Hertz-Mindlin straw-steel contacts) at each test's span and "
+           "indenter, bonds mapped to the specimen's E I (bond_parameters_for_beam), shear-rigid bonds, contacts "
+           "of 10 GPa, no friction, no breakage; zero offsets from the closed-form fits"}};
+}
+
+}  // namespace straw::diagnosis

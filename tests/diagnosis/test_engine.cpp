@@ -1,0 +1,106 @@
+// The DEM route of the diagnosis (engine.h) and the engine-truth generator (engine_synth.h).
+//   ForceHistory.*       the mapping of an engine's load-unload curve onto a crosshead history
+//   DemRoute.*           the DEM straw re-run with the named physics switched on inside it: on a
+//                        series whose truth is the DEM with support friction, the friction
+//                        coefficient the route fits is the truth's, and the fit improves
+//   EngineTruth.*        the diagnosis names the physics the engines concealed (a small sample)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "compare/diagnosis/diagnose.h"
+#include "compare/diagnosis/engine.h"
+#include "compare/diagnosis/engine_synth.h"
+#include "compare/diagnosis/evaluate.h"
+
+using namespace straw::diagnosis;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kDemCase = std::string(STRAW_SOURCE_DIR) + "/cases/paper/bending.toml";
+
+EngineCurve linear_curve(double k, double X, double unload_k) {
+  EngineCurve c;
+  for (int i = 0; i <= 10; ++i) {
+    c.travel_m.push_back(X * i / 10);
+    c.force_N.push_back(k * X * i / 10);
+  }
+  c.unloading_from = c.force_N.size();
+  // Unloading with a smaller force (friction reverses): from (X, kX) down with the slope unload_k,
+  // until the force vanishes.
+  for (int i = 9; i >= 0; --i) {
+    const double x = X * i / 10, f = k * X - unload_k * (X - x);
+    c.travel_m.push_back(x);
+    c.force_N.push_back(std::max(0.0, f));
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(ForceHistory, ElasticCurveIsOneFunctionOfTravel) {
+  const EngineCurve c = linear_curve(1000, 1e-3, 1000);
+  const std::vector<double> x{0, 2e-4, 5e-4, 5e-4, 3e-4, 1e-4, 4e-4, 8e-4, 1e-3, 6e-4};
+  const auto F = force_history(c, x);
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(F[i], 1000 * x[i], 1e-9) << i;
+}
+
+TEST(ForceHistory, HysteresisFollowsTheUnloadingBranchScaledToItsPeak) {
+  const EngineCurve c = linear_curve(1000, 1e-3, 2000);  // unloading twice as steep
+  // Full unload from the curve's own peak: the branch itself.
+  auto F = force_history(c, {0, 5e-4, 1e-3, 8e-4, 6e-4});
+  EXPECT_NEAR(F[3], 1.0 - 2000 * 2e-4, 1e-9);
+  EXPECT_NEAR(F[4], 1.0 - 2000 * 4e-4, 1e-9);
+  // From half the peak: the branch scaled by 1/2 in travel and force (same slope), continuous at the
+  // reversal; reloading returns linearly to the loading branch at the old peak.
+  F = force_history(c, {0, 5e-4, 4e-4, 3e-4, 4e-4, 5e-4, 6e-4});
+  EXPECT_NEAR(F[1], 0.5, 1e-9);
+  EXPECT_NEAR(F[2], 0.5 - 2000 * 1e-4, 1e-9);
+  EXPECT_NEAR(F[3], 0.5 - 2000 * 2e-4, 1e-9);
+  EXPECT_NEAR(F[4], 0.1 + (0.5 - 0.1) * 0.5, 1e-9);
+  EXPECT_NEAR(F[5], 0.5, 1e-9);
+  EXPECT_NEAR(F[6], 0.6, 1e-9);
+}
+
+TEST(DemRoute, FitsTheEnginesFrictionOnAFrictionTruth) {
+  EngineSynthOptions o;
+  o.mechanism = "support_friction";
+  o.seed = 7101;
+  o.specimens = 2;
+  o.dem_case = kDemCase;
+  const SynthSeries syn = synthesize_from_engines(o);
+  const std::string dir = (fs::temp_directory_path() / "straw_test_dem_route").string();
+  write_series(syn, dir, "plain");
+  const Series s = read_series(dir);
+  const Diagnosis d = diagnose(s);
+  ASSERT_EQ(d.missing_physics, std::vector<std::string>{"support_friction"});
+  const EngineFit e = fit_with_dem(s, d, kDemCase);
+  ASSERT_EQ(e.modelled, std::vector<std::string>{"support_friction"});
+  const double mu_true = syn.truth["parameters"]["straw_steel_friction"].get<double>();
+  const double mu = e.parameters["support_friction"]["value"].get<double>();
+  EXPECT_FALSE(e.parameters["support_friction"]["on_bound"].get<bool>());
+  EXPECT_NEAR(mu, mu_true, 0.15 * mu_true) << "truth " << mu_true;
+  EXPECT_LT(e.after.rmse, 0.8 * e.before.rmse);
+  EXPECT_LT(e.after.bic, e.before.bic - 10);
+  // The moduli come back (the truth is Euler-Bernoulli plus the engine's friction effect).
+  for (std::size_t i = 0; i < s.specimens.size(); ++i)
+    EXPECT_NEAR(e.E_after_Pa[i] * 1e-9, syn.truth["E_true_GPa"][i].get<double>(),
+                0.05 * syn.truth["E_true_GPa"][i].get<double>());
+  EXPECT_GT(e.runs, 0);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
+TEST(EngineTruth, NamesWhatTheEnginesConcealed) {
+  EvaluationOptions o;
+  o.truth = "engines";
+  o.dem_case = kDemCase;
+  o.per_class = 1;
+  o.specimens = 3;
+  o.seed0 = 7200;
+  o.classes = {"null", "shear_deformation", "local_indentation", "support_friction"};
+  const EvaluationResult r = evaluate(o);
+  for (std::size_t c = 0; c < r.classes.size(); ++c) EXPECT_EQ(r.correct[c], r.total[c]) << r.classes[c] << "\n" << r.table();
+}
