@@ -126,8 +126,11 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   auto struth = std::make_shared<std::string>("shared");
   sy->add_option("--truth", *struth, "shared (the catalogue's forms) | engines (the DEM straw and other forms)")
       ->check(CLI::IsMember({"shared", "engines"}));
-  sy->callback([so, sout, struth] {
+  auto sraw = std::make_shared<bool>(false);
+  sy->add_flag("--raw-engine", *sraw, "engines: the DEM's own force (not Euler-Bernoulli + the engine's effect)");
+  sy->callback([so, sout, struth, sraw] {
     EngineSynthOptions eo;
+    eo.raw_engine = *sraw;
     eo.mechanism = so->mechanism;
     eo.seed = so->seed;
     eo.specimens = so->specimens;

@@ -9,6 +9,8 @@
 #include <gsl/gsl_min.h>
 #include <stdexcept>
 #include <thread>
+#include <cstdio>
+#include <cstdlib>
 
 #include "diagnose.h"
 #include "dem/dem_bending_test.h"
@@ -32,6 +34,7 @@ EngineCurve DemStraw::run(double span_m, double indenter_diameter_m, const Secti
                           const DemPhysics& p, double travel_m) const {
   const auto t0 = std::chrono::steady_clock::now();
   dem::DemBendingCase c = dem::with_straw_steel_friction(*base_, p.friction, 0.0);
+  c = dem::with_topology(c, "axis");
   c = dem::with_straw_contact_shear_modulus(c, p.contact_G_Pa > 0 ? p.contact_G_Pa : kStiffContact_Pa);
   c.rig.span_m = span_m;
   if (indenter_diameter_m > 0) c.rig.indenter_diameter_m = indenter_diameter_m;
@@ -39,28 +42,19 @@ EngineCurve DemStraw::run(double span_m, double indenter_diameter_m, const Secti
   c.specimen.outer_diameter_m = section.depth_m;
   c.specimen.wall_thickness_m = section.hollow() ? section.wall_m : section.depth_m / 2;
   const double EI = E_Pa * section.second_moment();
-  if (p.axis_topology) {
-    // Shear: Timoshenko's k G A with Cowper's k (as the closed form), G = E / (E/G); off: shear-rigid
-    // (shear compliance 0.1 % of the bending compliance at this span: L/(4 GA) = 1e-3 L^3/(48 EI)).
-    c = dem::with_topology(c, "axis");
-    const double GA = p.E_over_G > 0 ? section.shear_coefficient(0.3) * (E_Pa / p.E_over_G) * section.area()
-                                     : 12.0 * EI / (1e-3 * span_m * span_m);
-    c.bond = dem::bond_parameters_for_beam(c, EI, GA);
-  } else {
-    if (p.E_over_G > 0) throw std::invalid_argument("DEM straw: shear is switched on in the axis topology only");
-    // The case's own bond network scaled to E I (k_nb and k_tb by one factor, as the calibration's
-    // closed-form route does).
-    const double scale = EI / dem::bond_network_beam(c).EI_Nm2;
-    c.bond.normal_stiffness_per_area_N_per_m3 *= scale;
-    c.bond.shear_stiffness_per_area_N_per_m3 *= scale;
-  }
+  // Shear switched on: Timoshenko's k G A with Cowper's k (as the closed form), G = E / (E/G).
+  // Off: a shear compliance of 1 % of the bending compliance at this span (L/(4 GA) = 0.01 L^3/(48
+  // EI)), a span-independent factor that the modulus absorbs (stiffer bonds only slow the Newton solve).
+  const double GA = p.E_over_G > 0 ? section.shear_coefficient(0.3) * (E_Pa / p.E_over_G) * section.area()
+                                   : 12.0 * EI / (0.01 * span_m * span_m);
+  c.bond = dem::bond_parameters_for_beam(c, EI, GA);
   // No bond may break: damage is not among the physics this route switches on.
   c.bond.critical_normal_stress_Pa = 1e15;
   c.bond.critical_shear_stress_Pa = 1e15;
   // The run stops when the centreline reaches 1.2 x the evaluation deflection; the indenter has
   // then travelled at least as far (contacts in series).
   c.evaluation.deflection_m = travel_m / 1.2;
-  c = dem::with_quasi_static_increment(c, travel_m / 80.0);
+  c = dem::with_quasi_static_increment(c, travel_m / 50.0);
   c = dem::with_max_indenter_travel(c, 20.0 * travel_m + 2e-3);
   c = dem::with_unloading(c);
   const dem::DemBendingResult r = dem::run_dem_bending_test(c);
@@ -143,6 +137,8 @@ std::vector<double> force_history(const EngineCurve& c, const std::vector<double
 
 namespace {
 
+constexpr double kOffsetRange = 0.2e-3;  // the engine's zero offset is searched within 0.2 mm of the closed form's
+
 // Physics of the catalogue the DEM route switches on inside the engine, with its engine parameter:
 // the transform's range and how a value is set.
 struct EnginePhysics {
@@ -165,85 +161,157 @@ const std::vector<EnginePhysics>& engine_physics() {
   return table;
 }
 
+// Brent (GSL) on f over [a, b] after a grid of `grid` points brackets the minimum; returns the
+// argument and whether the best grid point was an end of the range.
+template <class F>
+std::pair<double, bool> bracket_and_minimise(F& f, double a, double b, int grid, double tol, int max_iter) {
+  std::vector<double> zs(grid), fs(grid);
+  for (int g = 0; g < grid; ++g) {
+    zs[g] = a + (b - a) * g / (grid - 1.0);
+    fs[g] = f(zs[g]);
+  }
+  int k = static_cast<int>(std::min_element(fs.begin(), fs.end()) - fs.begin());
+  if (k == 0 || k == grid - 1) {
+    // Best at an end: look between it and its neighbour, halving towards the end, for a point below
+    // both; none after 5 halvings: the minimum is at the bound.
+    const int nb = k == 0 ? 1 : grid - 2;
+    double z_end = zs[k], f_end = fs[k], z_far = zs[nb], f_far = fs[nb];
+    bool found = false;
+    for (int h = 0; h < 5 && !found; ++h) {
+      const double z_mid = 0.5 * (z_end + z_far), f_mid = f(z_mid);
+      if (f_mid < f_end) {
+        zs = {z_end, z_mid, z_far};
+        fs = {f_end, f_mid, f_far};
+        found = true;
+      } else {
+        z_far = z_mid;
+        f_far = f_mid;
+      }
+    }
+    if (!found) return {z_end, true};
+    if (zs[0] > zs[2]) {
+      std::swap(zs[0], zs[2]);
+      std::swap(fs[0], fs[2]);
+    }
+    k = 1;
+  }
+  struct Ctx { F* f; } ctx{&f};
+  gsl_function fn;
+  fn.function = [](double z, void* c) { return (*static_cast<Ctx*>(c)->f)(z); };
+  fn.params = &ctx;
+  gsl_min_fminimizer* m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  double best = zs[k];
+  if (gsl_min_fminimizer_set_with_values(m, &fn, zs[k], fs[k], zs[k - 1], fs[k - 1], zs[k + 1], fs[k + 1]) == GSL_SUCCESS) {
+    for (int it = 0; it < max_iter; ++it) {
+      if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
+      if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m), gsl_min_fminimizer_x_upper(m), tol, 0.0) == GSL_SUCCESS)
+        break;
+    }
+    best = gsl_min_fminimizer_x_minimum(m);
+  }
+  gsl_set_error_handler(old);
+  gsl_min_fminimizer_free(m);
+  return {best, false};
+}
+
+// The engine's response to a series: one load-unload run per test; zero offsets and a modulus
+// scale per specimen fitted against the runs' curves (no re-run needed for those).
 struct Route {
   const Series& s;
   const DemStraw& engine;
   unsigned threads;
-  std::vector<double> u0_mm;  // per test
-  std::vector<std::vector<double>> travel;  // per test, per analysed sample
-  std::vector<double> peak;                 // per test
+  std::vector<double> u0_ref;  // per test (m): the closed-form fit's offsets, the search's centre
+  std::vector<double> u0;      // per test (m): fitted
+  std::vector<double> k;       // per specimen: force scale of the last fit
 
-  void set_offsets(const std::vector<double>& u0) {
-    u0_mm = u0;
-    travel.assign(s.tests.size(), {});
-    peak.assign(s.tests.size(), 0);
-    for (std::size_t j = 0; j < s.tests.size(); ++j) {
-      const auto& t = s.tests[j];
-      travel[j].resize(t.analysed);
-      for (std::size_t i = 0; i < t.analysed; ++i) {
-        travel[j][i] = std::max(0.0, t.recording.displacement_m[i] - 1e-3 * u0_mm[j]);
-        peak[j] = std::max(peak[j], travel[j][i]);
-      }
-    }
+  double travel_of(std::size_t j) const {
+    const auto& t = s.tests[j];
+    double umax = 0;
+    for (std::size_t i = 0; i < t.analysed; ++i) umax = std::max(umax, t.recording.displacement_m[i]);
+    // To the test's peak travel at the closed form's offset: the unloading is then the engine's own
+    // (the fitted offset moves the peak by a few um; force_history scales the branch to it).
+    return umax - u0_ref[j];
   }
 
-  // Engine forces of every test at moduli E (per specimen) and physics p; the runs in parallel.
-  std::vector<std::vector<double>> predict(const std::vector<double>& E, const DemPhysics& p) const {
-    std::vector<std::vector<double>> F(s.tests.size());
+  std::vector<EngineCurve> run(const std::vector<double>& E, const DemPhysics& p) const {
+    std::vector<EngineCurve> C(s.tests.size());
     std::atomic<std::size_t> next{0};
     std::vector<std::string> errors(s.tests.size());
     auto work = [&] {
       for (std::size_t j; (j = next++) < s.tests.size();) {
         try {
-          const EngineCurve c = engine.run(s, j, E[s.tests[j].specimen], p, 1.02 * peak[j] + 1e-6);
-          F[j] = force_history(c, travel[j]);
+          C[j] = engine.run(s, j, E[s.tests[j].specimen], p, travel_of(j));
         } catch (const std::exception& e) {
           errors[j] = e.what();
         }
       }
     };
     std::vector<std::thread> pool;
-    for (unsigned k = 1; k < std::max(1u, threads); ++k) pool.emplace_back(work);
+    for (unsigned q = 1; q < std::max(1u, threads); ++q) pool.emplace_back(work);
     work();
     for (auto& th : pool) th.join();
     for (std::size_t j = 0; j < s.tests.size(); ++j)
-      if (!errors[j].empty())
-        throw std::runtime_error("DEM route, test " + s.tests[j].id + ": " + errors[j]);
-    return F;
+      if (!errors[j].empty()) throw std::runtime_error("DEM route, test " + s.tests[j].id + ": " + errors[j]);
+    return C;
   }
 
-  // Least-squares scale per specimen of the engine forces (the straw's response is linear in its
-  // bond stiffnesses while the contacts are stiff; with soft contacts a re-run follows).
-  std::vector<double> scales(const std::vector<std::vector<double>>& F) const {
-    std::vector<double> num(s.specimens.size(), 0), den(s.specimens.size(), 0);
-    for (std::size_t j = 0; j < s.tests.size(); ++j)
-      for (std::size_t i = 0; i < F[j].size(); ++i) {
-        num[s.tests[j].specimen] += s.tests[j].recording.force_N[i] * F[j][i];
-        den[s.tests[j].specimen] += F[j][i] * F[j][i];
+  std::vector<double> forces(const EngineCurve& c, std::size_t j, double offset) const {
+    const auto& t = s.tests[j];
+    std::vector<double> x(t.analysed);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::max(0.0, t.recording.displacement_m[i] - offset);
+    return force_history(c, x);
+  }
+
+  // Offsets (1-D search per test within kOffsetRange of the closed-form offset) and scales
+  // (least squares per specimen), alternating; returns the RSS and sets u0, k.
+  double fit_offsets_and_scales(const std::vector<EngineCurve>& C, std::vector<std::vector<double>>* F_out = nullptr) {
+    const std::size_t nt = s.tests.size(), ns = s.specimens.size();
+    u0 = u0_ref;
+    k.assign(ns, 1.0);
+    std::vector<std::vector<double>> F(nt);
+    for (int pass = 0; pass < 3; ++pass) {
+      for (std::size_t j = 0; j < nt; ++j) {
+        const auto& meas = s.tests[j].recording.force_N;
+        const double kk = k[s.tests[j].specimen];
+        auto rss = [&](double off) {
+          const auto f = forces(C[j], j, off);
+          double r = 0;
+          for (std::size_t i = 0; i < f.size(); ++i) r += (meas[i] - kk * f[i]) * (meas[i] - kk * f[i]);
+          return r;
+        };
+        u0[j] = bracket_and_minimise(rss, u0_ref[j] - kOffsetRange, u0_ref[j] + kOffsetRange, 21, 1e-8, 40).first;
+        F[j] = forces(C[j], j, u0[j]);
       }
-    std::vector<double> k(s.specimens.size(), 1.0);
-    for (std::size_t i = 0; i < k.size(); ++i)
-      if (den[i] > 0 && num[i] > 0) k[i] = num[i] / den[i];
-    return k;
-  }
-
-  double rss_scaled(const std::vector<std::vector<double>>& F, const std::vector<double>& k) const {
+      std::vector<double> num(ns, 0), den(ns, 0);
+      for (std::size_t j = 0; j < nt; ++j)
+        for (std::size_t i = 0; i < F[j].size(); ++i) {
+          num[s.tests[j].specimen] += s.tests[j].recording.force_N[i] * F[j][i];
+          den[s.tests[j].specimen] += F[j][i] * F[j][i];
+        }
+      for (std::size_t i = 0; i < ns; ++i)
+        if (den[i] > 0 && num[i] > 0) k[i] = num[i] / den[i];
+    }
     double r = 0;
-    for (std::size_t j = 0; j < s.tests.size(); ++j)
+    for (std::size_t j = 0; j < nt; ++j)
       for (std::size_t i = 0; i < F[j].size(); ++i) {
-        const double e = s.tests[j].recording.force_N[i] - k[s.tests[j].specimen] * F[j][i];
+        F[j][i] *= k[s.tests[j].specimen];
+        const double e = s.tests[j].recording.force_N[i] - F[j][i];
         r += e * e;
       }
+    if (F_out) *F_out = std::move(F);
     return r;
   }
 
-  // Moduli refitted: scale, re-run, scale again (the second scale is within 1e-3 of 1 on stiff contacts).
-  std::vector<std::vector<double>> refit_moduli(std::vector<double>& E, const DemPhysics& p) const {
-    for (int pass = 0; pass < 2; ++pass) {
-      const auto k = scales(predict(E, p));
-      for (std::size_t i = 0; i < E.size(); ++i) E[i] *= k[i];
-    }
-    return predict(E, p);
+  // Moduli refitted: the scale applied to E and the series re-run (the remaining scale, within
+  // 1e-3 of 1 on stiff contacts, is applied to the forces and to E).
+  std::vector<std::vector<double>> refit(std::vector<double>& E, const DemPhysics& p) {
+    fit_offsets_and_scales(run(E, p));
+    for (std::size_t i = 0; i < E.size(); ++i) E[i] *= k[i];
+    std::vector<std::vector<double>> F;
+    fit_offsets_and_scales(run(E, p), &F);
+    for (std::size_t i = 0; i < E.size(); ++i) E[i] *= k[i];
+    return F;
   }
 };
 
@@ -254,31 +322,24 @@ EngineFit fit_with_dem(const Series& s, const Diagnosis& d, const std::string& c
   DemStraw engine(case_path);
   Route route{s, engine, threads, {}, {}, {}};
   EngineFit out;
-  out.engine = "dem (quasi-static route, " + case_path + ")";
-  if (std::find(d.missing_physics.begin(), d.missing_physics.end(), "shear_deformation") != d.missing_physics.end())
-    out.engine += ", axis topology (shear)";
+  out.engine = "dem (quasi-static route, axis topology of " + case_path + ")";
   out.case_path = case_path;
 
   // Baseline: the engine straw with every switch off, moduli refitted; offsets of the closed-form baseline.
   const std::size_t ns = s.specimens.size(), nt = s.tests.size();
-  std::vector<double> u0(nt);
-  for (std::size_t j = 0; j < nt; ++j) u0[j] = d.before.theta[ns + j];
-  route.set_offsets(u0);
+  route.u0_ref.resize(nt);
+  for (std::size_t j = 0; j < nt; ++j) route.u0_ref[j] = 1e-3 * d.before.theta[ns + j];
   std::vector<double> E(ns);
   for (std::size_t i = 0; i < ns; ++i) E[i] = 1e9 * std::exp(d.before.theta[i]);
-  // Shear is switched on in the axis straw (DemPhysics::axis_topology): then so is the baseline.
-  DemPhysics base;
-  base.axis_topology = std::find(d.missing_physics.begin(), d.missing_physics.end(), "shear_deformation") !=
-                       d.missing_physics.end();
-  fill_statistics(s, route.refit_moduli(E, base), ns + nt, out.before);
+  const DemPhysics base;
+  fill_statistics(s, route.refit(E, base), ns + nt, out.before);
   out.before.mechanisms = {};
   out.before.converged = true;
-  out.before.status = "DEM baseline: moduli refitted (two least-squares scales with re-runs)";
+  out.before.status = "DEM baseline: zero offsets and moduli fitted against the runs, one re-run at the fitted moduli";
   out.E_before_Pa = E;
 
   // Final: the named physics the engine has, switched on and fitted one after the other.
-  for (std::size_t j = 0; j < nt; ++j) u0[j] = d.after.theta[ns + j];
-  route.set_offsets(u0);
+  for (std::size_t j = 0; j < nt; ++j) route.u0_ref[j] = 1e-3 * d.after.theta[ns + j];
   for (std::size_t i = 0; i < ns; ++i) E[i] = 1e9 * std::exp(d.after.theta[i]);
   DemPhysics phys = base;
   nlohmann::json params = nlohmann::json::object();
@@ -300,39 +361,13 @@ EngineFit fit_with_dem(const Series& s, const Diagnosis& d, const std::string& c
     auto objective = [&](double z) {
       DemPhysics p = phys;
       ep.set(p, value(z));
-      const auto F = route.predict(E, p);
       ++calls;
-      return route.rss_scaled(F, route.scales(F));
+      const double rss_debug = route.fit_offsets_and_scales(route.run(E, p));
+      if (std::getenv("STRAW_DEM_ROUTE_DEBUG")) std::fprintf(stderr, "%s = %g: rss %g\n", ep.parameter.c_str(), value(z), rss_debug);
+      return rss_debug;
     };
     // Bracket on a grid of 6 points over the range, then Brent between the best point's neighbours.
-    const int grid = 6;
-    std::vector<double> zs(grid), fs(grid);
-    for (int g = 0; g < grid; ++g) {
-      zs[g] = zl + (zu - zl) * g / (grid - 1.0);
-      fs[g] = objective(zs[g]);
-    }
-    const int b = static_cast<int>(std::min_element(fs.begin(), fs.end()) - fs.begin());
-    double z_best = zs[b];
-    bool on_bound = b == 0 || b == grid - 1;
-    if (!on_bound) {
-      struct Ctx { decltype(objective)* f; } ctx{&objective};
-      gsl_function fn;
-      fn.function = [](double z, void* c) { return (*static_cast<Ctx*>(c)->f)(z); };
-      fn.params = &ctx;
-      gsl_min_fminimizer* m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
-      gsl_error_handler_t* old = gsl_set_error_handler_off();
-      if (gsl_min_fminimizer_set_with_values(m, &fn, zs[b], fs[b], zs[b - 1], fs[b - 1], zs[b + 1], fs[b + 1]) ==
-          GSL_SUCCESS) {
-        for (int it2 = 0; it2 < 12; ++it2) {
-          if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
-          const double a = gsl_min_fminimizer_x_lower(m), c = gsl_min_fminimizer_x_upper(m);
-          if (gsl_min_test_interval(a, c, 0.005 * (zu - zl), 0.0) == GSL_SUCCESS) break;
-        }
-        z_best = gsl_min_fminimizer_x_minimum(m);
-      }
-      gsl_set_error_handler(old);
-      gsl_min_fminimizer_free(m);
-    }
+    const auto [z_best, on_bound] = bracket_and_minimise(objective, zl, zu, 6, 0.01 * (zu - zl), 10);
     ep.set(phys, value(z_best));
     const double shown = ep.physics == "local_indentation" ? value(z_best) * 1e-6 : value(z_best);
     params[ph] = {{"parameter", ep.parameter},
@@ -343,10 +378,10 @@ EngineFit fit_with_dem(const Series& s, const Diagnosis& d, const std::string& c
                   {"on_bound", on_bound},
                   {"objective_calls", calls},
                   {"search", "grid of 6 over the range" + std::string(ep.log ? " in ln" : "") +
-                                 ", then Brent (GSL) between the best point's neighbours; moduli as a "
-                                 "least-squares scale per specimen at every call"}};
+                                 ", then Brent (GSL) between the best point's neighbours; at every call the "
+                                 "zero offsets (1-D searches) and a modulus scale per specimen fitted against the runs"}};
   }
-  fill_statistics(s, route.refit_moduli(E, phys), ns + nt + extra, out.after);
+  fill_statistics(s, route.refit(E, phys), ns + nt + extra, out.after);
   out.after.mechanisms = out.modelled;
   out.after.converged = true;
   out.after.status = "DEM with the named physics switched on; moduli refitted with re-runs";
@@ -377,9 +412,10 @@ nlohmann::json EngineFit::to_json() const {
           {"model_runs", runs},
           {"seconds", seconds},
           {"baseline",
-           "the case's straw (units, bond network, Hertz-Mindlin straw-steel contacts) at each test's span and "
-           "indenter, bonds mapped to the specimen's E I (bond_parameters_for_beam), shear-rigid bonds, contacts "
-           "of 10 GPa, no friction, no breakage; zero offsets from the closed-form fits"}};
+           "the case's straw (units, spheres, Hertz-Mindlin straw-steel contacts) in the axis topology at each "
+           "test's span and indenter, bonds mapped to the specimen's E I and a shear rigidity of 1 % of the bending "
+           "compliance at that span (bond_parameters_for_beam), contacts of 10 GPa, no friction, no breakage; zero "
+           "offsets and moduli fitted against the runs"}};
 }
 
 }  // namespace straw::diagnosis

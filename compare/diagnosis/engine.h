@@ -1,13 +1,16 @@
 // The suite's own DEM straw as the simulation of a series (`[analysis] simulation = "dem"`): the
 // quasi-static route of dem/ run per test, through its public contract (dem/dem_bending_test.h)
 // only, with the named physics switched on inside the engine:
-//   shear deformation   the bonds' shear stiffness set for G = E / (E/G) (bond_parameters_for_beam;
-//                       axis topology),
+//   shear deformation   the bonds' shear stiffness set for G = E / (E/G) (bond_parameters_for_beam),
 //   local indentation   the straw's contact shear modulus of the Hertz straw-steel contacts,
 //   support friction    the straw-steel static friction of the Hertz-Mindlin contacts.
-// The baseline is the same straw with the case's own bond network scaled to each specimen's E I (its
-// own shear rigidity), stiff contacts (10 GPa) and no friction; when shear is switched on, the axis
-// topology throughout (DemPhysics::axis_topology), shear-rigid in the baseline.  Used by the DEM route
+// The straw is the case's (units, spheres, contacts) in the axis topology, one bond per unit pair,
+// so that bending and shear rigidity map independently: the contact topology's inclined bonds tie
+// GA to EI (its bond network reaches E/G of 1.05 (its own) to about 2.6 (k_tb -> 0) only, below every
+// straw's E/G; measured with bond_parameters_for_beam), and its short spans carry a span-dependent
+// extra compliance (secant at 30 mm 0.88 of Euler-Bernoulli, 1.005 at 60 mm).  The baseline: shear
+// compliance 1 % of the bending compliance at each span (absorbed by E), stiff contacts (10 GPa), no
+// friction.  Used by the DEM route
 // of `straw diagnose` and by the engine-truth generator (engine_synth.h).
 #pragma once
 
@@ -30,14 +33,9 @@ struct Diagnosis;
 
 /// Physics switched on inside the DEM straw; the defaults are the baseline.
 struct DemPhysics {
-  double E_over_G = 0;       // 0: the case's own bond network (own_E_over_G)
+  double E_over_G = 0;       // 0: shear compliance 1 % of bending at the run's span
   double contact_G_Pa = 0;   // 0: stiff contacts (kStiffContact_Pa)
   double friction = 0;       // straw-steel static friction (rolling friction 0 throughout)
-  // The case's straw with the axis topology (one bond per unit pair): bending and shear rigidity
-  // then map independently.  The contact topology's inclined bonds tie GA to EI: its bond network
-  // reaches E/G of 1.05 (its own) to about 2.6 (k_tb -> 0) only, below every straw's E/G; shear is
-  // therefore switched on in the axis straw, with a shear-rigid axis straw as its baseline.
-  bool axis_topology = false;
 };
 constexpr double kStiffContact_Pa = 10e9;
 

@@ -40,7 +40,7 @@ struct Truth {
 
 // The forward model of one test: force at every sample for zero offset u0 (crosshead u = x + u0).
 std::vector<double> forces(const Truth& tr, const TestInfo& t, const Section& sec, double E, double u0,
-                           const EngineCurve* on, const EngineCurve* off, TruthState& st) {
+                           const EngineCurve* on, const EngineCurve* off, bool raw, TruthState& st) {
   const auto& r = t.recording;
   const std::size_t n = t.analysed;
   const double k = 1.0 / beam::bending_compliance(t.span_m, E, sec.second_moment());  // Eq. 6
@@ -48,7 +48,9 @@ std::vector<double> forces(const Truth& tr, const TestInfo& t, const Section& se
   for (std::size_t i = 0; i < n; ++i) x[i] = std::max(0.0, r.displacement_m[i] - u0);
   std::vector<double> F(n, 0.0);
   if (on) {
-    const std::vector<double> Fon = force_history(*on, x), Foff = force_history(*off, x);
+    const std::vector<double> Fon = force_history(*on, x);
+    if (raw) return Fon;
+    const std::vector<double> Foff = force_history(*off, x);
     // Scale from the DEM baseline's secant stiffness at its peak to Euler-Bernoulli's.
     const std::size_t p = off->unloading_from > 0 ? off->unloading_from - 1 : 0;
     const double k_dem = off->force_N[p] / off->travel_m[p];
@@ -148,7 +150,6 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
   const double m = rng.uniform(0, 1);
   if (o.mechanism == "shear_deformation") {
     tr.physics.E_over_G = 4 + 8 * m;
-    tr.physics.axis_topology = true;
     params["E_over_G"] = tr.physics.E_over_G;
   } else if (o.mechanism == "local_indentation") {
     tr.physics.contact_G_Pa = std::exp(std::log(1e9) + m * (std::log(100e6) - std::log(1e9)));
@@ -182,12 +183,12 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
     for (std::size_t j = 0; j < ts.tests.size(); ++j) {
       const TestInfo& t = ts.tests[j];
       const double umax = *std::max_element(t.recording.displacement_m.begin(), t.recording.displacement_m.end());
-      const double travel = 1.05 * umax + 0.1e-3;  // the preload's offset is below 0.1 mm
       const Section& sec = ts.specimens[t.specimen].section;
+      // To the test's peak travel (so that the unloading is the engine's own, not a branch scaled
+      // to another peak); the preload's offset estimated with Eq. 6 at the largest preload.
+      const double travel = umax + 0.15 * beam::bending_compliance(t.span_m, E_true[t.specimen], sec.second_moment());
       on[j] = dem->run(t.span_m, t.indenter_diameter_m, sec, E_true[t.specimen], tr.physics, travel);
-      DemPhysics baseline;
-      baseline.axis_topology = tr.physics.axis_topology;
-      off[j] = dem->run(t.span_m, t.indenter_diameter_m, sec, E_true[t.specimen], baseline, travel);
+      off[j] = dem->run(t.span_m, t.indenter_diameter_m, sec, E_true[t.specimen], DemPhysics{}, travel);
     }
   }
 
@@ -207,11 +208,11 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
       for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (lo + hi);
         TruthState st = carried;
-        (forces(tr, t, sec, E_true[i], mid, pon, poff, st)[0] > pre ? lo : hi) = mid;
+        (forces(tr, t, sec, E_true[i], mid, pon, poff, o.raw_engine, st)[0] > pre ? lo : hi) = mid;
       }
       t.analysed = n;
       TruthState st = carried;
-      t.recording.force_N = forces(tr, t, sec, E_true[i], 0.5 * (lo + hi), pon, poff, st);
+      t.recording.force_N = forces(tr, t, sec, E_true[i], 0.5 * (lo + hi), pon, poff, o.raw_engine, st);
       carried.max_strain = st.max_strain;
       preloads.push_back(pre);
     }
@@ -232,7 +233,7 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
     sec.wall_m *= 1 + 0.01 * rng.normal(1.0);
     E.push_back(E_true[i] / 1e9);
   }
-  out.truth = {{"mechanism", o.mechanism}, {"generator", "engines"}, {"magnitude", m},
+  out.truth = {{"mechanism", o.mechanism}, {"generator", o.raw_engine ? "engines (raw DEM force)" : "engines"}, {"magnitude", m},
                {"parameters", params},     {"seed", o.seed},       {"E_true_GPa", E},
                {"preload_N", preloads},    {"dem_runs", dem ? dem->runs() : 0},
                {"dem_seconds", dem ? dem->seconds() : 0.0}};

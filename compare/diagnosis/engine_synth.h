@@ -35,6 +35,10 @@ struct EngineSynthOptions {
   int specimens = 4;
   double sample_rate_hz = 10;
   std::string dem_case;  // the DEM straw (cases/paper/bending.toml)
+  // DEM classes: the engine's force itself, F = F_DEM,on (its discretisation and its own geometric
+  // nonlinearity included), instead of Euler-Bernoulli plus the engine's effect: the truth the DEM
+  // route (engine.h) must reproduce, not one for the closed-form catalogue.
+  bool raw_engine = false;
 };
 
 /// The classes of the engine-truth generator, in order (null first).

@@ -27,6 +27,7 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
   const bool engines = o.truth == "engines";
   if (!engines && o.truth != "shared") throw std::invalid_argument("truth must be shared or engines, not " + o.truth);
   if (r.classes.empty() && engines) r.classes = engine_truth_classes();
+  r.unexplained_aside = o.unexplained_aside || engines;
   if (r.classes.empty()) {
     r.classes.push_back("null");
     for (const auto& id : physics_ids()) r.classes.push_back(id);
@@ -60,9 +61,13 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
       write_series(syn, dir, "plain");
       const Series s = read_series(dir);  // through the reader, as a user's series would go
       const Diagnosis d = diagnose(s, o.diagnose);
-      const std::string label = diagnosis_label(d.missing_physics);
+      std::vector<std::string> named_physics = d.missing_physics;
+      const bool leftover = named_physics.size() > 1 && std::find(named_physics.begin(), named_physics.end(), "unexplained") != named_physics.end();
+      if (leftover) ++r.with_unexplained;
+      if (r.unexplained_aside && leftover) named_physics.erase(std::find(named_physics.begin(), named_physics.end(), "unexplained"));
+      const std::string label = diagnosis_label(named_physics);
       // A class "a+b" is named correctly when exactly {a, b} is named, in any order.
-      std::vector<std::string> want_set, got = d.missing_physics;
+      std::vector<std::string> want_set, got = named_physics;
       for (std::size_t a0 = 0, b0; r.classes[c] != "null" && a0 <= r.classes[c].size(); a0 = b0 + 1) {
         b0 = r.classes[c].find('+', a0);
         if (b0 == std::string::npos) b0 = r.classes[c].size();
@@ -135,6 +140,10 @@ std::string EvaluationResult::table() const {
                 "competing explanations (delta BIC < 10): %d\n",
                 improvement_failures, worst_rmse_ratio, with_competing);
   s << buf;
+  std::snprintf(buf, sizeof buf, "series with `unexplained` beside a named physics: %d (%s)\n", with_unexplained,
+                unexplained_aside ? "labelled and scored by the physics named, unexplained aside"
+                                  : "labelled several, scored wrong");
+  s << buf;
   return s.str();
 }
 
@@ -148,6 +157,8 @@ nlohmann::json EvaluationResult::to_json() const {
   j["improvement_failures"] = improvement_failures;
   j["worst_rmse_ratio"] = worst_rmse_ratio;
   j["series_with_competing_explanations"] = with_competing;
+  j["series_with_unexplained_beside_a_physics"] = with_unexplained;
+  j["unexplained_aside"] = unexplained_aside;
   j["seconds"] = seconds;
   j["series"] = series;
   return j;

@@ -25,6 +25,10 @@ struct EvaluationOptions {
   // DEM straw and other forms; classes default to engine_truth_classes()).
   std::string truth = "shared";
   std::string dem_case;  // engines: the DEM straw
+  // A series is labelled and scored by the physics named, `unexplained` aside (counted apart, in
+  // EvaluationResult::with_unexplained); default for engines, whose forms are not the catalogue's
+  // and leave structure in the residual; false: "a + unexplained" is "several" and wrong.
+  bool unexplained_aside = false;
 };
 
 struct EvaluationResult {
@@ -35,6 +39,8 @@ struct EvaluationResult {
   int improvement_failures = 0;  // named something but the fit did not improve
   double worst_rmse_ratio = 0;   // largest rmse_after / rmse_before among named series
   int with_competing = 0;        // series where two physics fit within 10 in BIC
+  int with_unexplained = 0;      // series with `unexplained` named beside a physics
+  bool unexplained_aside = false;
   double seconds = 0;
   nlohmann::json series;         // one record per evaluated series
   std::string table() const;     // printable confusion matrix
