@@ -609,6 +609,12 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
                                  : ", the final fit with " + named + " switched on inside the engine") +
                   (absent.empty() ? std::string() : "; named but not in the engine (left out of its fit): " + absent) +
                   "; the naming is the closed-form catalogue's (closed_form_fit_before/after)";
+    for (const auto& [ph, v] : d.engine->parameters.items()) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "; in the DEM %s: %s = %.4g%s", ph.c_str(), v["parameter"].get<std::string>().c_str(),
+                    v["value"].get<double>(), v["on_bound"].get<bool>() ? " (on a bound of its range)" : "");
+      sim["note"] = sim["note"].get<std::string>() + buf;
+    }
     sim["closed_form"] = {{"engine", model.beam().name()}, {"rerun_with", d.after.mechanisms}, {"rmse_N", d.after.rmse}};
     j["simulation"] = sim;
   } else {
