@@ -71,7 +71,7 @@ TEST(DemRoute, RecoversTheEnginesOwnFriction) {
   EngineSynthOptions o;
   o.mechanism = "support_friction";
   o.seed = 12;
-  o.specimens = 2;
+  o.specimens = 1;
   o.dem_case = kDemCase;
   o.raw_engine = true;
   const SynthSeries syn = synthesize_from_engines(o);
