@@ -44,6 +44,7 @@ struct DemMeasurement {
   std::vector<double> indenter_displacement_m;
   std::vector<double> centreline_deflection_m;
   std::vector<double> force_N;
+  std::size_t unloading_from = 0;   // with_unloading: index of the first unloading point (0: none recorded)
   double span_m = 0;
   double slope_N_per_m = 0;         // force vs evaluation deflection up to Evaluation::deflection_m
   double E_eq6_Pa = 0;              // Eq. 6 with the measured D, t (Eq. 7) and the rig span
@@ -165,6 +166,16 @@ double ring_rotation_rad(const DemBendingCase& c);
 /// [dem.solver] max_indenter_travel_mm (the safety stop when the centreline does not reach the
 /// stop deflection: very stiff bond networks on soft contacts need many mm of indenter travel).
 DemBendingCase with_max_indenter_travel(const DemBendingCase& c, double travel_m);
+/// Studies of the diagnosis (compare/diagnosis): the straw-steel Hertz-Mindlin contacts' static and
+/// rolling friction, the straw's contact shear modulus (Table 1's soft contacts or stiffer ones; the
+/// printed value is replaced, so table1_moduli no longer applies to it), the quasi-static increment
+/// (also the recording interval), and unloading: after loading (and the evaluation, which it does not
+/// change) the quasi-static route moves the indenter back until it is back at its start or the force
+/// vanishes, recording as it goes (DemBendingResult::unloading_from).  Throw std::invalid_argument.
+DemBendingCase with_straw_steel_friction(const DemBendingCase& c, double static_friction, double rolling_friction);
+DemBendingCase with_straw_contact_shear_modulus(const DemBendingCase& c, double shear_modulus_Pa);
+DemBendingCase with_quasi_static_increment(const DemBendingCase& c, double increment_m);
+DemBendingCase with_unloading(const DemBendingCase& c);
 std::string topology_name(const DemBendingCase& c);
 std::string bond_pairing_name(const DemBendingCase& c);
 std::string table1_moduli_name(const DemBendingCase& c);

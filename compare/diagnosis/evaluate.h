@@ -21,6 +21,14 @@ struct EvaluationOptions {
   DiagnoseOptions diagnose;
   bool progress = false;
   bool exhaustive = false;  // CLI: sets diagnose.prune_after_first_step = false
+  // "shared": the generator of synth.h (the catalogue's forms); "engines": engine_synth.h (the
+  // DEM straw and other forms; classes default to engine_truth_classes()).
+  std::string truth = "shared";
+  std::string dem_case;  // engines: the DEM straw
+  // A series is labelled and scored by the physics named, `unexplained` aside (counted apart, in
+  // EvaluationResult::with_unexplained); default for engines, whose forms are not the catalogue's
+  // and leave structure in the residual; false: "a + unexplained" is "several" and wrong.
+  bool unexplained_aside = false;
 };
 
 struct EvaluationResult {
@@ -31,6 +39,8 @@ struct EvaluationResult {
   int improvement_failures = 0;  // named something but the fit did not improve
   double worst_rmse_ratio = 0;   // largest rmse_after / rmse_before among named series
   int with_competing = 0;        // series where two physics fit within 10 in BIC
+  int with_unexplained = 0;      // series with `unexplained` named beside a physics
+  bool unexplained_aside = false;
   double seconds = 0;
   nlohmann::json series;         // one record per evaluated series
   std::string table() const;     // printable confusion matrix
