@@ -11,9 +11,7 @@ add_library(straw_case
   src/plot.cpp
   src/convergence.cpp
   src/run_budget.cpp)
-# Everything includes these headers by path from the top ("cases/src/case_file.h"); the bare names
-# are still found for compare/diagnosis until it moves (drop this line then).
-target_include_directories(straw_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Everything includes these headers by path from the top ("cases/src/case_file.h").
 target_link_libraries(straw_case PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen Threads::Threads)
 target_compile_options(straw_case PRIVATE ${STRAW_WARNINGS})
 set_target_properties(straw_case PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also linked into the FE module

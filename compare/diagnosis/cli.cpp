@@ -4,19 +4,19 @@
 //   straw synth --mechanism ID --seed N --out DIR   synthetic series with a concealed mechanism
 //   straw diagnose-evaluate --per-class N    blind evaluation, confusion matrix
 //   straw bench diagnose                     a 30-recording series diagnosed, wall time
-#include "cli.h"
+#include "compare/diagnosis/cli.h"
 
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <sys/resource.h>
 
-#include "diagnose.h"
-#include "engine.h"
-#include "engine_synth.h"
-#include "evaluate.h"
-#include "results.h"
-#include "synth.h"
+#include "compare/diagnosis/diagnose.h"
+#include "compare/diagnosis/engine.h"
+#include "compare/diagnosis/engine_synth.h"
+#include "compare/diagnosis/evaluate.h"
+#include "cases/src/results.h"
+#include "compare/diagnosis/synth.h"
 
 namespace straw::diagnosis {
 

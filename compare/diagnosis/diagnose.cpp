@@ -1,5 +1,5 @@
-#include "diagnose.h"
-#include "engine.h"
+#include "compare/diagnosis/diagnose.h"
+#include "compare/diagnosis/engine.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,7 +15,7 @@
 #include <set>
 #include <sstream>
 
-#include "results.h"
+#include "cases/src/results.h"
 
 namespace straw::diagnosis {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "fit.h"
-#include "series.h"
+#include "compare/diagnosis/fit.h"
+#include "compare/diagnosis/series.h"
 
 namespace straw::diagnosis {
 

@@ -1,6 +1,6 @@
 // The DEM route of the diagnosis (engine.h): the one file of compare/diagnosis that meets dem/,
-// through dem/dem_bending_test.h only.
-#include "engine.h"
+// through dem/bending_run.h only.
+#include "compare/diagnosis/engine.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,9 +12,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "diagnose.h"
-#include "dem/dem_bending_test.h"
-#include "model.h"
+#include "compare/diagnosis/diagnose.h"
+#include "dem/bending_run.h"
+#include "compare/diagnosis/model.h"
 
 namespace straw::diagnosis {
 

@@ -1,5 +1,5 @@
 // The suite's own DEM straw as the simulation of a series (`[analysis] simulation = "dem"`): the
-// quasi-static route of dem/ run per test, through its public contract (dem/dem_bending_test.h)
+// quasi-static route of dem/ run per test, through its public contract (dem/bending_run.h)
 // only, with the named physics switched on inside the engine:
 //   shear deformation   the bonds' shear stiffness set for G = E / (E/G) (bond_parameters_for_beam),
 //   local indentation   the straw's contact shear modulus of the Hertz straw-steel contacts,
@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "fit.h"
-#include "series.h"
+#include "compare/diagnosis/fit.h"
+#include "compare/diagnosis/series.h"
 
 namespace straw::dem {
 struct DemBendingCase;

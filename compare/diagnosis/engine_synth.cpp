@@ -1,13 +1,13 @@
-#include "engine_synth.h"
+#include "compare/diagnosis/engine_synth.h"
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 
-#include "engine.h"
+#include "compare/diagnosis/engine.h"
 #include "fem_reference/beam/beam_theory.h"
-#include "model.h"
+#include "compare/diagnosis/model.h"
 
 namespace straw::diagnosis {
 

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "synth.h"
+#include "compare/diagnosis/synth.h"
 
 namespace straw::diagnosis {
 

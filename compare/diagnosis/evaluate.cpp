@@ -1,4 +1,4 @@
-#include "evaluate.h"
+#include "compare/diagnosis/evaluate.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,8 +7,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "engine_synth.h"
-#include "synth.h"
+#include "compare/diagnosis/engine_synth.h"
+#include "compare/diagnosis/synth.h"
 
 namespace straw::diagnosis {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "diagnose.h"
+#include "compare/diagnosis/diagnose.h"
 
 namespace straw::diagnosis {
 

@@ -1,4 +1,4 @@
-#include "fit.h"
+#include "compare/diagnosis/fit.h"
 
 #include <algorithm>
 #include <mutex>
@@ -8,7 +8,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <numbers>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 
 namespace straw::diagnosis {
 

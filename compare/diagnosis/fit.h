@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "model.h"
+#include "compare/diagnosis/model.h"
 
 namespace straw::diagnosis {
 

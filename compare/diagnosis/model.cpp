@@ -1,4 +1,4 @@
-#include "model.h"
+#include "compare/diagnosis/model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <gsl/gsl_integration.h>
 
-#include "bending_test.h"
+#include "cases/src/bending.h"
 #include "fem_reference/beam/beam_theory.h"
 
 namespace straw::diagnosis {

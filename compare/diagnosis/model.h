@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "series.h"
+#include "compare/diagnosis/series.h"
 
 namespace straw::diagnosis {
 

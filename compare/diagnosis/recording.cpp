@@ -1,4 +1,4 @@
-#include "recording.h"
+#include "compare/diagnosis/recording.h"
 
 #include <algorithm>
 #include <cctype>
@@ -8,7 +8,7 @@
 #include <optional>
 #include <sstream>
 
-#include "case_file.h"
+#include "cases/src/case_file.h"
 
 namespace straw::diagnosis {
 

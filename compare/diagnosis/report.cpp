@@ -8,10 +8,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "case_file.h"
-#include "diagnose.h"
-#include "plot.h"
-#include "results.h"
+#include "cases/src/case_file.h"
+#include "compare/diagnosis/diagnose.h"
+#include "cases/src/plot.h"
+#include "cases/src/results.h"
 
 namespace straw::diagnosis {
 

@@ -1,4 +1,4 @@
-#include "series.h"
+#include "compare/diagnosis/series.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <numbers>
 #include <set>
 
-#include "bending_test.h"
-#include "case_file.h"
+#include "cases/src/bending.h"
+#include "cases/src/case_file.h"
 #include "fem_reference/beam/beam_theory.h"
 
 namespace straw::diagnosis {

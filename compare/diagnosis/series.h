@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "recording.h"
+#include "compare/diagnosis/recording.h"
 
 namespace straw::diagnosis {
 

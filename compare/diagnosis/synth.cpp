@@ -1,4 +1,4 @@
-#include "synth.h"
+#include "compare/diagnosis/synth.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "fem_reference/beam/beam_theory.h"
-#include "model.h"
-#include "results.h"
+#include "compare/diagnosis/model.h"
+#include "cases/src/results.h"
 
 namespace straw::diagnosis {
 
