@@ -92,14 +92,12 @@ CsvTable read_csv(const std::string& path) {
   return t;
 }
 
-namespace {
-std::string trim(const std::string& s) {
+std::string trim_blanks(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r");
   if (a == std::string::npos) return "";
   const auto b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
 }
-}  // namespace
 
 std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect) {
   const bool hand_written = dialect == CsvDialect::hand_written;
@@ -110,13 +108,13 @@ std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dial
     if (hand_written && c == '"') {
       quoted = !quoted;
     } else if (c == ',' && !quoted) {
-      out.push_back(hand_written ? trim(cur) : cur);
+      out.push_back(hand_written ? trim_blanks(cur) : cur);
       cur.clear();
     } else {
       cur += c;
     }
   }
-  out.push_back(hand_written ? trim(cur) : cur);
+  out.push_back(hand_written ? trim_blanks(cur) : cur);
   return out;
 }
 

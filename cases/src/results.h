@@ -30,6 +30,8 @@ std::size_t column_index(const CsvTable& table, const std::string& name, const s
 enum class CsvDialect { written, hand_written };
 /// The fields of one line: always one more than its separating commas.
 std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect);
+/// `s` without leading and trailing blanks (spaces, tabs, carriage returns).
+std::string trim_blanks(const std::string& s);
 
 /// Create a folder and its parents; throws with the path on failure.
 void make_directories(const std::string& path);

@@ -13,13 +13,6 @@ namespace straw::calibration {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-
 bool is_id_column(const std::string& name) {
   std::string l;
   for (char c : name) l += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -41,7 +34,7 @@ DesignTable parse_design_table(const std::string& text, const std::string& name,
   std::vector<int> factor_cols;
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string l = trim(line);
+    const std::string l = trim_blanks(line);
     if (l.empty() || l[0] == '#') continue;
     auto fields = split_csv_line(l, CsvDialect::hand_written);
     if (header.empty()) {

@@ -235,30 +235,40 @@ RunEstimate estimate_comparison(const dem::DemBendingCase& dc, const fem::TubeCa
   return e;
 }
 
-}  // namespace
+/// A comparison case as its runs see it: the DEM case with its bonds mapped when [compare] asks.
+struct ComparisonCase {
+  std::shared_ptr<CaseFile> file;
+  dem::DemBendingCase dc;
+  fem::TubeCase tc;
+  CompareSettings cs;
+};
 
-RunEstimate estimate_comparison_of(const std::string& case_path, bool studies) {
+ComparisonCase load_comparison_case(const std::string& case_path) {
   auto file = CaseFile::load(case_path);
   file->check_top_level(known_case_sections());
   const Table root = file->root();
-  dem::DemBendingCase dc = dem::read_dem_bending_case(root);
-  const fem::TubeCase tc = fem::read_tube_case(root);
-  const CompareSettings cs = read_compare_settings(root);
-  if (cs.bonds == "mapped") map_bonds_from_material(dc, tc);
-  return estimate_comparison(dc, tc, cs, studies);
+  ComparisonCase c{file, dem::read_dem_bending_case(root), fem::read_tube_case(root), read_compare_settings(root)};
+  if (c.cs.bonds == "mapped") map_bonds_from_material(c.dc, c.tc);
+  return c;
+}
+
+}  // namespace
+
+RunEstimate estimate_comparison_of(const std::string& case_path, bool studies) {
+  const ComparisonCase c = load_comparison_case(case_path);
+  return estimate_comparison(c.dc, c.tc, c.cs, studies);
 }
 
 void validate_compare_section(const Table& root) { read_compare_settings(root); }
 
 ComparisonOutcome run_comparison(const std::string& case_path, const CompareOptions& opt) {
   const auto t_start = std::chrono::steady_clock::now();
-  auto file = CaseFile::load(case_path);
-  file->check_top_level(known_case_sections());
+  const ComparisonCase loaded = load_comparison_case(case_path);
+  const std::shared_ptr<CaseFile>& file = loaded.file;
   const Table root = file->root();
-  dem::DemBendingCase dc = dem::read_dem_bending_case(root);
-  const fem::TubeCase tc = fem::read_tube_case(root);
-  const CompareSettings cs = read_compare_settings(root);
-  if (cs.bonds == "mapped") map_bonds_from_material(dc, tc);
+  const dem::DemBendingCase& dc = loaded.dc;
+  const fem::TubeCase& tc = loaded.tc;
+  const CompareSettings& cs = loaded.cs;
   check_run_budget(case_path, estimate_comparison(dc, tc, cs, opt.studies), opt.force);  // guard rails
 
   make_directories(opt.out_dir);

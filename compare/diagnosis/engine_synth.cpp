@@ -104,17 +104,7 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
   Series ts;
   ts.name = "engine-truth";
   std::vector<double> E_true;
-  const double sd_ln = std::sqrt(std::log(1 + 0.3 * 0.3));
-  for (int i = 0; i < o.specimens; ++i) {
-    SpecimenInfo sp;
-    sp.id = "S" + std::to_string(i + 1);
-    sp.section.depth_m = 4.34e-3 * (1 + 0.08 * rng.normal(1.0));
-    sp.section.width_m = sp.section.depth_m;
-    sp.section.wall_m = 0.42e-3 * (1 + 0.10 * rng.normal(1.0));
-    sp.length_m = length;
-    ts.specimens.push_back(sp);
-    E_true.push_back(2e9 * std::exp(-0.5 * sd_ln * sd_ln + sd_ln * rng.normal(1.0)));
-  }
+  add_random_specimens(o.specimens, length, rng, ts, E_true);
   ts.tests_of_specimen.resize(o.specimens);
   struct Plan { double span, speed_mm_min, strain; bool hold; };
   const std::vector<Plan> plans{{30e-3, 2, 0.5, false}, {60e-3, 20, 0.75, true}, {45e-3, 10, 1.0, false}};

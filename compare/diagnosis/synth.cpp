@@ -50,6 +50,20 @@ void add_load_cell_noise(Recording& r, SynthRng& rng) {
   }
 }
 
+void add_random_specimens(int count, double length, SynthRng& rng, Series& series, std::vector<double>& E_true) {
+  const double sd_ln = std::sqrt(std::log(1 + 0.3 * 0.3));
+  for (int i = 0; i < count; ++i) {
+    SpecimenInfo sp;
+    sp.id = "S" + std::to_string(i + 1);
+    sp.section.depth_m = 4.34e-3 * (1 + 0.08 * rng.normal(1.0));
+    sp.section.width_m = sp.section.depth_m;
+    sp.section.wall_m = 0.42e-3 * (1 + 0.10 * rng.normal(1.0));
+    sp.length_m = length;
+    series.specimens.push_back(sp);
+    E_true.push_back(2e9 * std::exp(-0.5 * sd_ln * sd_ln + sd_ln * rng.normal(1.0)));
+  }
+}
+
 SynthSeries synthesize(const SynthOptions& o) {
   const bool null = o.mechanism == "null";
   SynthRng rng(o.seed);
@@ -60,17 +74,7 @@ SynthSeries synthesize(const SynthOptions& o) {
   Series truth_series;  // true geometry: what the forces are made with
   truth_series.name = "synthetic";
   std::vector<double> E_true;
-  const double sd_ln = std::sqrt(std::log(1 + 0.3 * 0.3));
-  for (int i = 0; i < o.specimens; ++i) {
-    SpecimenInfo sp;
-    sp.id = "S" + std::to_string(i + 1);
-    sp.section.depth_m = 4.34e-3 * (1 + 0.08 * rng.normal(1.0));
-    sp.section.width_m = sp.section.depth_m;
-    sp.section.wall_m = 0.42e-3 * (1 + 0.10 * rng.normal(1.0));
-    sp.length_m = length;
-    truth_series.specimens.push_back(sp);
-    E_true.push_back(2e9 * std::exp(std::log(1.0) - 0.5 * sd_ln * sd_ln + sd_ln * rng.normal(1.0)));
-  }
+  add_random_specimens(o.specimens, length, rng, truth_series, E_true);
   truth_series.tests_of_specimen.resize(o.specimens);
   struct Plan { double span, speed_mm_min, strain; std::string protocol; };
   const std::vector<Plan> plans{{30e-3, 2, 0.5, "load-unload"},

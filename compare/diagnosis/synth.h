@@ -59,6 +59,9 @@ void sample_history(const std::vector<Waypoint>& path, double speed, double rate
 /// Load-cell noise on a recording's force: AR(1) (rho 0.5-0.9, 4-10 mN marginal) + 2 mN white,
 /// quantised to 5 mN.
 void add_load_cell_noise(Recording& r, SynthRng& rng);
+/// `count` specimens of `length` m: the paper's straw section (D 4.34 mm +-8 %, wall 0.42 mm +-10 %)
+/// and a log-normal true modulus (mean 2 GPa, CV 0.3), appended to `series` and `E_true` (Pa).
+void add_random_specimens(int count, double length, SynthRng& rng, Series& series, std::vector<double>& E_true);
 
 std::string to_bluehill_csv(const Recording& r);
 std::string to_semicolon_csv(const Recording& r);

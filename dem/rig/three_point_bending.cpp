@@ -797,11 +797,7 @@ constexpr double quasi_static_iterations_per_increment = 733.0 / 462.0;
 constexpr double process_bytes = 30e6;
 constexpr double bytes_per_bond = 400, bytes_per_sphere = 600, bytes_per_interface = 2 * 144 * 8;
 
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string sci(double v) { return format_significant(v, 3); }
 }  // namespace
 
 RunEstimate ThreePointBending::estimate(bool writes_output) const {
