@@ -506,7 +506,7 @@ void ThreePointBending::load_quasi_static(DemBendingResult& r, const RunOptions&
 void ThreePointBending::unload_quasi_static(DemBendingResult& r) {
   System& s = system_;
   QuasiStaticSolver& qs = *quasi_static_;
-  const SolverSettings& so = *case_.solver;
+  const SolverSettings& so = case_.solver;
   const double increment = so.quasi_static_increment_m ? *so.quasi_static_increment_m : so.record_every_m;
   const long loading_increments = r.increments;
   r.unloading_from = r.force_N.size();
