@@ -215,14 +215,7 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
   out.series.material = "synthetic wheat straw";
   out.series.note = "generated from the suite's engines / independent forms (seed " + std::to_string(o.seed) +
                     "); the truth is in truth.json";
-  nlohmann::json E = nlohmann::json::array();
-  for (int i = 0; i < o.specimens; ++i) {
-    auto& sec = out.series.specimens[i].section;  // "measured" with 1 % error
-    sec.depth_m *= 1 + 0.01 * rng.normal(1.0);
-    sec.width_m = sec.depth_m;
-    sec.wall_m *= 1 + 0.01 * rng.normal(1.0);
-    E.push_back(E_true[i] / 1e9);
-  }
+  const nlohmann::json E = measure_sections(out.series, E_true, rng);
   out.truth = {{"mechanism", o.mechanism}, {"generator", o.raw_engine ? "engines (raw DEM force)" : "engines"}, {"magnitude", m},
                {"parameters", params},     {"seed", o.seed},       {"E_true_GPa", E},
                {"preload_N", preloads},    {"dem_runs", dem ? dem->runs() : 0},

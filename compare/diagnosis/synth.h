@@ -62,6 +62,9 @@ void add_load_cell_noise(Recording& r, SynthRng& rng);
 /// `count` specimens of `length` m: the paper's straw section (D 4.34 mm +-8 %, wall 0.42 mm +-10 %)
 /// and a log-normal true modulus (mean 2 GPa, CV 0.3), appended to `series` and `E_true` (Pa).
 void add_random_specimens(int count, double length, SynthRng& rng, Series& series, std::vector<double>& E_true);
+/// The sections as a user measures them (1 % error on depth and wall, applied to `series`), and the
+/// true moduli in GPa for truth.json.
+nlohmann::json measure_sections(Series& series, const std::vector<double>& E_true_Pa, SynthRng& rng);
 
 std::string to_bluehill_csv(const Recording& r);
 std::string to_semicolon_csv(const Recording& r);
