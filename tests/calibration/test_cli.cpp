@@ -1,5 +1,7 @@
 // The `straw anova` command end to end: output, --json, and the exit code of bad input.
 #include <gtest/gtest.h>
+
+#include "tests/common/run_command.h"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -9,20 +11,8 @@
 #include <string>
 
 namespace {
-struct Output {
-  std::string text;
-  int status;
-};
-Output run(const std::string& args) {
-  const std::string cmd = std::string(STRAW_BINARY) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  Output o{"", -1};
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) o.text.append(buf, n);
-  const int st = ::pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+using Output = test_support::CommandOutput;
+Output run(const std::string& args) { return test_support::run_command(std::string(STRAW_BINARY) + " " + args); }
 const std::string table4 = STRAW_SOURCE_DIR "/cases/paper/table4.csv";
 }  // namespace
 

@@ -3,6 +3,8 @@
 // 2 bad input or usage, 3 numerical failure, 4 other, 5 refused by the guard rails), one wording for a missing file, helps with
 // defaults and an example, printed figures formatted.
 #include <gtest/gtest.h>
+
+#include "tests/common/run_command.h"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -15,21 +17,9 @@
 
 namespace {
 
-struct Output {
-  std::string text;
-  int status;
-};
+using Output = test_support::CommandOutput;
 
-Output straw(const std::string& args) {
-  const std::string cmd = std::string(STRAW_BINARY) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  Output o{"", -1};
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) o.text.append(buf, n);
-  const int st = ::pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+Output straw(const std::string& args) { return test_support::run_command(std::string(STRAW_BINARY) + " " + args); }
 
 bool has(const Output& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
 

@@ -4,6 +4,8 @@
 // the estimate is within a factor of 3 of the CPU time of measured runs (cases the estimate's
 // constants were not taken from).
 #include <gtest/gtest.h>
+
+#include "tests/common/run_command.h"
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,20 +22,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  std::string text;
-  int status;
-};
+using Output = test_support::CommandOutput;
+using test_support::run_command;
 
-Output run(const std::string& cmd) {
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  Output o{"", -1};
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) o.text.append(buf, n);
-  const int st = ::pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+Output run(const std::string& cmd) { return run_command(cmd); }
 Output straw(const std::string& args) { return run(std::string(STRAW_BINARY) + " " + args); }
 bool has(const Output& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
 
