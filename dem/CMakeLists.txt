@@ -17,6 +17,7 @@ add_library(straw_dem
   io/case_variants.cpp
   io/vtk.cpp
   cli.cpp)
-target_link_libraries(straw_dem PUBLIC straw_case straw_beam Eigen3::Eigen CLI11::CLI11 Threads::Threads)
+find_package(LAPACK REQUIRED)  # banded LU of the quasi-static tangent (Debian liblapack-dev, also a deal.II dependency)
+target_link_libraries(straw_dem PUBLIC straw_case straw_beam Eigen3::Eigen CLI11::CLI11 Threads::Threads LAPACK::LAPACK)
 # -fno-math-errno lets sqrt inline; it does not change any result.
 target_compile_options(straw_dem PRIVATE ${STRAW_WARNINGS} -fno-math-errno)

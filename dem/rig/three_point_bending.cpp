@@ -78,7 +78,10 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   // Rayleigh step, rigid clumps the contact stiffness against their mass and inertia, at ten times
   // the force the beam predicts at the stop deflection (Hertz: omega grows only as F^(1/6)).
   dt_rayleigh_ = rayleigh_time_step(layout_.sphere_radius_m, layout_.density_kg_per_m3, m.straw);
-  const BondModeEstimate est = bond_mode_estimate(s);
+  // Formed once, for the estimate and the quasi-static solver (the bodies do not move in between).
+  std::vector<BondInterface> interfaces;
+  if (s.bond_law) interfaces = form_bond_interfaces(s.bonds, *s.bond_law, s.bodies);
+  const BondModeEstimate est = bond_mode_estimate(s, interfaces);
   dt_bond_ = est.critical_dt();
   w_t_ = est.omega_translational;
   w_r_ = est.omega_rotational;
@@ -126,6 +129,7 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   s.initialise();
   if (so.method == SolverMethod::quasi_static) {
     QuasiStaticSettings qs;
+    qs.band_lu = so.quasi_static_band_lu;
     // Without friction nothing holds the straw along its axis (while it lies on the flat part of
     // the supports), along the supports' width or in yaw about the load axis, and the symmetric
     // rig loads none of these rigid motions: they are held out of the solve (the held load that
@@ -135,7 +139,7 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
       qs.held_motions.push_back({Vec3::UnitY(), Vec3::Zero(), Vec3::Zero()});
       qs.held_motions.push_back({Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()});
     }
-    quasi_static_ = std::make_unique<QuasiStaticSolver>(s, qs);
+    quasi_static_ = std::make_unique<QuasiStaticSolver>(s, qs, std::move(interfaces));
   }
 
   if (so.loading_speed_m_per_s) {

@@ -3,6 +3,7 @@
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <cstddef>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -13,37 +14,71 @@ namespace straw::dem {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
+// LAPACK's banded LU (Golub & Van Loan 4.3): the straw's chain of bodies is banded.
+extern "C" {
+void dgbtrf_(const int* m, const int* n, const int* kl, const int* ku, double* ab, const int* ldab, int* ipiv,
+             int* info);
+void dgbtrs_(const char* trans, const int* n, const int* kl, const int* ku, const int* nrhs, const double* ab,
+             const int* ldab, const int* ipiv, double* b, const int* ldb, int* info, std::size_t trans_length);
+}
+
 /// The tangent on the fixed block pattern of the bodies (6 x 6 blocks: every body's own, and both
-/// off-diagonal blocks of every bonded pair), filled in place, and its LU factorisation (the
-/// pattern is analysed once).
+/// off-diagonal blocks of every bonded pair), filled in place, and its LU factorisation.
 struct QuasiStaticSolver::Tangent {
   SparseMatrix K;
   std::vector<std::array<int, 6>> base;  // per block: index in K's values of (first row, column c)
   std::vector<std::array<int, 2>> interface_blocks;  // per interface: blocks (a, b) and (b, a)
-  // A chain of bodies numbered along it (the straw's units) is banded as it stands; any other
-  // network (the fully bonded wall) is reordered against fill-in.
-  bool banded = true;
-  Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>> lu_banded;
-  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_general;
-  void analyse() { banded ? lu_banded.analyzePattern(K) : lu_general.analyzePattern(K); }
+  // A chain of bodies numbered along it (the straw's units) is banded as it stands: LAPACK's band
+  // LU, whose work grows as n x bandwidth^2 (Eigen's SparseLU spends most of its time on symbolic
+  // work for so narrow a band). Any other network (the fully bonded wall) goes to SparseLU,
+  // reordered against fill-in (its pattern analysed once); SparseLU in the band's own order is the
+  // reference the band LU is checked against (QuasiStaticSettings::band_lu).
+  enum class Factorisation { band_lu, sparse_lu_in_order, sparse_lu_reordered } factorisation;
+  int half_band = 0;                     // largest |row - column| of the pattern
+  std::vector<double> band;              // LAPACK band storage, leading dimension 3 half_band + 1
+  std::vector<int> pivots;
+  Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>> lu_in_order;
+  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_reordered;
+  void analyse() {
+    if (factorisation == Factorisation::sparse_lu_in_order) lu_in_order.analyzePattern(K);
+    if (factorisation == Factorisation::sparse_lu_reordered) lu_reordered.analyzePattern(K);
+  }
+  int band_rows() const { return 3 * half_band + 1; }
   bool factorise() {
-    if (banded) {
-      lu_banded.factorize(K);
-      return lu_banded.info() == Eigen::Success;
+    if (factorisation == Factorisation::sparse_lu_in_order) {
+      lu_in_order.factorize(K);
+      return lu_in_order.info() == Eigen::Success;
     }
-    lu_general.factorize(K);
-    return lu_general.info() == Eigen::Success;
+    if (factorisation == Factorisation::sparse_lu_reordered) {
+      lu_reordered.factorize(K);
+      return lu_reordered.info() == Eigen::Success;
+    }
+    const int n = static_cast<int>(K.rows()), kl = half_band, ku = half_band, ld = band_rows();
+    band.assign(static_cast<std::size_t>(ld) * n, 0.0);
+    pivots.resize(n);
+    for (int j = 0; j < n; ++j)
+      for (SparseMatrix::InnerIterator it(K, j); it; ++it)
+        band[static_cast<std::size_t>(j) * ld + kl + ku + it.row() - j] = it.value();
+    int info = 0;
+    dgbtrf_(&n, &n, &kl, &ku, band.data(), &ld, pivots.data(), &info);
+    return info == 0;
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) {
-    if (banded) return lu_banded.solve(b);
-    return lu_general.solve(b);
+    if (factorisation == Factorisation::sparse_lu_in_order) return lu_in_order.solve(b);
+    if (factorisation == Factorisation::sparse_lu_reordered) return lu_reordered.solve(b);
+    Eigen::VectorXd x = b;
+    const int n = static_cast<int>(K.rows()), kl = half_band, ku = half_band, ld = band_rows(), one = 1;
+    int info = 0;
+    dgbtrs_("N", &n, &kl, &ku, &one, band.data(), &ld, pivots.data(), x.data(), &n, &info, 1);
+    return x;
   }
   bool analysed = false;
   bool factorised = false;
 
-  Tangent(int bodies, const std::vector<BondInterface>& interfaces) {
+  Tangent(int bodies, const std::vector<BondInterface>& interfaces, bool band_lu) {
     std::vector<std::pair<int, int>> blocks;
     for (int i = 0; i < bodies; ++i) blocks.emplace_back(i, i);
+    bool banded = true;
     for (const auto& f : interfaces) {
       banded = banded && std::abs(f.body_a - f.body_b) <= 2;
       interface_blocks.push_back({static_cast<int>(blocks.size()), static_cast<int>(blocks.size()) + 1});
@@ -57,6 +92,9 @@ struct QuasiStaticSolver::Tangent {
     K.resize(6 * bodies, 6 * bodies);
     K.setFromTriplets(t.begin(), t.end());  // duplicates (two interfaces of one pair) are merged
     K.makeCompressed();
+    for (const auto& [i, j] : blocks) half_band = std::max(half_band, 6 * std::abs(i - j) + 5);
+    factorisation = !banded ? Factorisation::sparse_lu_reordered
+                            : (band_lu ? Factorisation::band_lu : Factorisation::sparse_lu_in_order);
     for (const auto& [i, j] : blocks) {
       std::array<int, 6> b{};
       for (int c = 0; c < 6; ++c) {
@@ -84,7 +122,12 @@ Eigen::Matrix<double, 3, 6> point_jacobian(const Vec3& arm) {  // d(point) = dx 
 }
 }  // namespace
 
-QuasiStaticSolver::QuasiStaticSolver(System& s, const QuasiStaticSettings& cfg) : s_(s), cfg_(cfg) {
+QuasiStaticSolver::QuasiStaticSolver(System& s, const QuasiStaticSettings& cfg)
+    : QuasiStaticSolver(s, cfg, s.bond_law ? form_bond_interfaces(s.bonds, *s.bond_law, s.bodies)
+                                           : std::vector<BondInterface>{}) {}
+
+QuasiStaticSolver::QuasiStaticSolver(System& s, const QuasiStaticSettings& cfg, std::vector<BondInterface> interfaces)
+    : s_(s), cfg_(cfg), interfaces_(std::move(interfaces)) {
   if (s.sphere_sphere)
     throw std::invalid_argument(
         "the quasi-static route does not model sphere-sphere (straw-straw) contacts: "
@@ -92,7 +135,6 @@ QuasiStaticSolver::QuasiStaticSolver(System& s, const QuasiStaticSettings& cfg) 
   for (std::size_t i = 0; i < s.bonds.size(); ++i)
     if (s.bonds.force[i].squaredNorm() > 0 || s.bonds.moment[i].squaredNorm() > 0)
       throw std::logic_error("QuasiStaticSolver: the bonds must be unloaded when the solver starts");
-  if (s.bond_law) interfaces_ = form_bond_interfaces(s.bonds, *s.bond_law, s.bodies);
   const std::size_t nb = s.bodies.size();
   for (const auto& b : s.bodies) q_formation_.push_back(b.q);
   double r_min = std::numeric_limits<double>::infinity();
@@ -104,7 +146,7 @@ QuasiStaticSolver::QuasiStaticSolver(System& s, const QuasiStaticSettings& cfg) 
   length_scale_ = std::isfinite(r_min) ? r_min : 1.0;
   skin_ = 0.1 * length_scale_;
   last_increment_.assign(nb, Vec6::Zero());
-  tangent_ = std::make_shared<Tangent>(static_cast<int>(nb), interfaces_);
+  tangent_ = std::make_shared<Tangent>(static_cast<int>(nb), interfaces_, cfg_.band_lu);
   residual_.setZero(6 * static_cast<Eigen::Index>(nb));
   R_.resize(nb);
   commit();

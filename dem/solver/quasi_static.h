@@ -11,8 +11,8 @@
 // incremental Eq. 1.  Contacts: contact/hertz_mindlin.h's static_force (Mindlin history and Coulomb
 // return mapping, rolling resistance).  Newton's method with the analytic tangent (bond springs;
 // Hertz normal stiffness and the turning of the normal on curved walls; Mindlin stick or the
-// consistent slip tangent; rolling), factorised by Eigen's SparseLU (friction makes it
-// unsymmetric); a backtracking line search and a bound on the step.  Directions nothing resists
+// consistent slip tangent; rolling), factorised by LU (friction makes it unsymmetric): LAPACK's
+// band LU for a chain of bodies, Eigen's SparseLU otherwise; a backtracking line search and a bound on the step.  Directions nothing resists
 // (a frictionless straw sliding along a wall) are regularised in the step only, never in the
 // residual.  An increment that does not converge is halved; a bond that reaches its strength inside
 // an increment breaks at the load where it does (the increment is cut there), then the bodies are
@@ -55,6 +55,9 @@ struct QuasiStaticSettings {
   /// the steps and their share of the residual is not asked to vanish (an ideal guide that carries
   /// what is left there, reported as held_load_max).
   std::vector<RigidMotion> held_motions;
+  /// A banded tangent (a chain of bodies) factorised by LAPACK's band LU; false: by Eigen's SparseLU
+  /// in the same order (the reference it is checked against; same answers, ~25 % slower run).
+  bool band_lu = true;
 };
 
 /// What one call of move_wall / equilibrate took.
@@ -69,6 +72,9 @@ class QuasiStaticSolver {
   /// The system must be built (bodies, spheres, walls, bonds, laws) and its bonds unloaded.
   /// Straw-straw (sphere-sphere) contacts are not part of this route.
   QuasiStaticSolver(System& system, const QuasiStaticSettings& settings);
+  /// The same with the system's bond interfaces as form_bond_interfaces gives them now (formed
+  /// once by a caller that needs them too).
+  QuasiStaticSolver(System& system, const QuasiStaticSettings& settings, std::vector<BondInterface> interfaces);
 
   /// Equilibrium at the current wall positions (gravity settling, or after bonds broke).
   IncrementStats equilibrate();

@@ -167,9 +167,13 @@ double power_iteration(const System& s, const std::vector<BondInterface>& interf
 }  // namespace
 
 BondModeEstimate bond_mode_estimate(const System& s, int iterations) {
+  if (!s.bond_law || s.bonds.size() == 0) return {};
+  return bond_mode_estimate(s, form_bond_interfaces(s.bonds, *s.bond_law, s.bodies), iterations);
+}
+
+BondModeEstimate bond_mode_estimate(const System& s, const std::vector<BondInterface>& interfaces, int iterations) {
   BondModeEstimate e;
   if (!s.bond_law || s.bonds.size() == 0) return e;
-  const std::vector<BondInterface> interfaces = form_bond_interfaces(s.bonds, *s.bond_law, s.bodies);
   e.omega_max = power_iteration(s, interfaces, true, true, iterations);
   e.omega_translational = power_iteration(s, interfaces, true, false, iterations);
   e.omega_rotational = power_iteration(s, interfaces, false, true, iterations);

@@ -45,5 +45,8 @@ DensityScaling scale_inertia_for_time_step(System& s, double critical_dt, double
 /// iteration on M^-1/2 K M^-1/2, with K applied through the bond law's own Eq. 1 rates
 /// (rigid bodies with their full inertia).  Deterministic start vector, fixed iteration count.
 BondModeEstimate bond_mode_estimate(const System& s, int iterations = 200);
+/// The same, on the interfaces of s as formed by form_bond_interfaces (formed once by the caller).
+BondModeEstimate bond_mode_estimate(const System& s, const std::vector<BondInterface>& interfaces,
+                                    int iterations = 200);
 
 }  // namespace straw::dem

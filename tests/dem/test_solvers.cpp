@@ -203,6 +203,30 @@ TEST(QuasiStatic, PaperCasesGiveOneStaticAnswer) {
   }
 }
 
+// The band LU against Eigen's SparseLU (the factorisation it replaced) on the paper's straw and the
+// axis straw: the same Newton path (iteration counts) and the same answers to rounding.
+TEST(QuasiStatic, BandLuGivesTheSparseLuAnswers) {
+  for (const char* path : {"cases/paper/bending.toml", "cases/verification/dem_axis_topology.toml"}) {
+    DemBendingCase c = with_method(load_dem_bending_case(source(path)), "quasi_static");
+    const DemBendingResult band = run_dem_bending_test(c);
+    c.solver.quasi_static_band_lu = false;
+    const DemBendingResult sparse = run_dem_bending_test(c);
+    EXPECT_EQ(band.increments, sparse.increments) << path;
+    EXPECT_LE(std::abs(band.newton_iterations_total - sparse.newton_iterations_total), 2) << path;
+    EXPECT_LE(rel_diff(band.E_eq6_Pa, sparse.E_eq6_Pa), 1e-9) << path;
+    EXPECT_LE(rel_diff(band.E_eq6_indenter_Pa, sparse.E_eq6_indenter_Pa), 1e-9) << path;
+    ASSERT_EQ(band.force_N.size(), sparse.force_N.size()) << path;
+    double peak = 0, worst = 0;
+    for (std::size_t i = 0; i < band.force_N.size(); ++i) {
+      peak = std::max(peak, std::abs(sparse.force_N[i]));
+      worst = std::max(worst, std::abs(band.force_N[i] - sparse.force_N[i]));
+    }
+    // Each state is converged to 1e-7 of the load scale (QuasiStaticSettings::tolerance): two
+    // factorisations stop at states that differ within it (measured: 2e-9 and 1.4e-8 of the peak).
+    EXPECT_LE(worst, 1e-6 * peak) << path;
+  }
+}
+
 TEST(QuasiStatic, AxisStrawIsTheExplicitRunsSlowLimit) {
   expect_quasi_static_is_the_slow_limit(load_dem_bending_case(source("cases/verification/dem_axis_topology.toml")),
                                         0.5, "axis straw");
