@@ -22,34 +22,49 @@
 
 namespace straw::dem {
 
-namespace {
-}  // namespace
-
 ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
-  const StrawModel& m = c.model;
-  const SolverSettings& so = c.solver;
-  layout_ = build_straw(m, c.bond, c.specimen.mass_per_length_kg_per_m, system_);
-  const double half_span = 0.5 * c.rig.span_m;
+  layout_ = build_straw(c.model, c.bond, c.specimen.mass_per_length_kg_per_m, system_);
   if (layout_.length_m < c.rig.span_m + 2.0 * c.rig.support_contact_length_m - 1e-12)
     throw InputError(c.source, 0, "[dem.unit] count",
                      "the model straw (" + format_significant(layout_.length_m * 1e3, 4) + " mm) is shorter than span + 2 x "
                      "support contact length (" + format_significant((c.rig.span_m + 2 * c.rig.support_contact_length_m) * 1e3, 4) + " mm)");
+  place_walls();
+  find_reading_units();
+  predict_beam();
+  // Formed once, for the estimate and the quasi-static solver (the bodies do not move in between).
+  std::vector<BondInterface> interfaces;
+  if (system_.bond_law) interfaces = form_bond_interfaces(system_.bonds, *system_.bond_law, system_.bodies);
+  choose_time_step(interfaces);
+  system_.local_damping = c.solver.local_damping;
+  // The quasi-static solver sums the bonds itself; the system then never steps them.
+  system_.bond_evaluation =
+      c.solver.method == SolverMethod::quasi_static ? BondEvaluation::per_bond : c.solver.bond_evaluation;
+  system_.initialise();
+  if (c.solver.method == SolverMethod::quasi_static) make_quasi_static_solver(std::move(interfaces));
+  speed_ = loading_speed();
+}
 
+void ThreePointBending::place_walls() {
+  const StrawModel& m = case_.model;
   System& s = system_;
+  const double half_span = 0.5 * case_.rig.span_m;
   s.sphere_wall.emplace(m.straw, m.steel, m.straw_steel);
   if (m.straw_straw) s.sphere_sphere.emplace(m.straw, m.straw, *m.straw_straw);
   // Supports: flat strips whose top touches the lowest sphere, inner edges at +-L/2, rounded.
   const double zs = layout_.z_bottom;
   s.walls.push_back(Wall::strip("support_left", Vec3(-half_span, 0, zs), Vec3::UnitZ(), Vec3::UnitX(),
-                                -c.rig.support_contact_length_m, 0.0, m.support_edge_radius_m));
+                                -case_.rig.support_contact_length_m, 0.0, m.support_edge_radius_m));
   s.walls.push_back(Wall::strip("support_right", Vec3(half_span, 0, zs), Vec3::UnitZ(), Vec3::UnitX(), 0.0,
-                                c.rig.support_contact_length_m, m.support_edge_radius_m));
-  const double R_ind = 0.5 * c.rig.indenter_diameter_m;
+                                case_.rig.support_contact_length_m, m.support_edge_radius_m));
+  const double R_ind = 0.5 * case_.rig.indenter_diameter_m;
   s.walls.push_back(Wall::cylinder("indenter", Vec3(0, 0, layout_.z_top + R_ind), Vec3::UnitY(), R_ind));
   indenter_ = 2;
-  if (c.rig.gravity) s.gravity = Vec3(0, 0, -9.81);
+  if (case_.rig.gravity) s.gravity = Vec3(0, 0, -9.81);
+}
 
-  // Units used by the centreline deflection.
+/// The units the centreline deflection reads (those nearest midspan) and those over the supports.
+void ThreePointBending::find_reading_units() {
+  const double half_span = 0.5 * case_.rig.span_m;
   double best = 1e300;
   for (double x : layout_.unit_x) best = std::min(best, std::abs(x));
   for (std::size_t k = 0; k < layout_.unit_x.size(); ++k) {
@@ -57,30 +72,35 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
     if (std::abs(layout_.unit_x[k]) >= half_span) support_units_.push_back(static_cast<int>(k));
   }
   if (support_units_.empty())
-    throw InputError(c.source, 0, "[rig] span_mm", "no unit of the model straw lies over the supports");
+    throw InputError(case_.source, 0, "[rig] span_mm", "no unit of the model straw lies over the supports");
+}
 
-  // The bond network as a beam: the run's prediction and its first bending period T1.
-  if (m.topology != Topology::fully_bonded) {
-    beam_ = beam_rigidities(middle_interface(s, layout_, m.unit.height_m), *s.bond_law);
-    const double h = beam_.pitch_m;
-    chain_springs_ = {beam_.EA_N / h, beam_.GA_N / h, beam_.EI_Nm2 / h, beam_.GJ_Nm2 / h};
-    body_unit_.assign(s.bodies.size(), -1);
-    chain_ = true;
-    for (std::size_t u = 0; u < layout_.unit_bodies.size(); ++u) {
-      chain_ = chain_ && layout_.unit_bodies[u].size() == 1;
-      for (int b : layout_.unit_bodies[u]) body_unit_[b] = static_cast<int>(u);
-    }
-    const double L = c.rig.span_m;
-    t1_ = 2.0 / std::numbers::pi * L * L * std::sqrt(c.specimen.mass_per_length_kg_per_m / beam_.EI_Nm2);
+/// The bond network as a beam: the run's prediction and its first bending period T1.
+void ThreePointBending::predict_beam() {
+  const StrawModel& m = case_.model;
+  if (m.topology == Topology::fully_bonded) return;
+  const System& s = system_;
+  beam_ = beam_rigidities(middle_interface(s, layout_, m.unit.height_m), *s.bond_law);
+  const double h = beam_.pitch_m;
+  chain_springs_ = {beam_.EA_N / h, beam_.GA_N / h, beam_.EI_Nm2 / h, beam_.GJ_Nm2 / h};
+  body_unit_.assign(s.bodies.size(), -1);
+  chain_ = true;
+  for (std::size_t u = 0; u < layout_.unit_bodies.size(); ++u) {
+    chain_ = chain_ && layout_.unit_bodies[u].size() == 1;
+    for (int b : layout_.unit_bodies[u]) body_unit_[b] = static_cast<int>(u);
   }
+  const double L = case_.rig.span_m;
+  t1_ = 2.0 / std::numbers::pi * L * L * std::sqrt(case_.specimen.mass_per_length_kg_per_m / beam_.EI_Nm2);
+}
 
-  // Time step: the bond modes for the bonds; for the contacts, free spheres (fully bonded) take the
-  // Rayleigh step, rigid clumps the contact stiffness against their mass and inertia, at ten times
-  // the force the beam predicts at the stop deflection (Hertz: omega grows only as F^(1/6)).
+/// Time step: the bond modes for the bonds; for the contacts, free spheres (fully bonded) take the
+/// Rayleigh step, rigid clumps the contact stiffness against their mass and inertia, at ten times
+/// the force the beam predicts at the stop deflection (Hertz: omega grows only as F^(1/6)).
+void ThreePointBending::choose_time_step(const std::vector<BondInterface>& interfaces) {
+  const StrawModel& m = case_.model;
+  const SolverSettings& so = case_.solver;
+  System& s = system_;
   dt_rayleigh_ = rayleigh_time_step(layout_.sphere_radius_m, layout_.density_kg_per_m3, m.straw);
-  // Formed once, for the estimate and the quasi-static solver (the bodies do not move in between).
-  std::vector<BondInterface> interfaces;
-  if (s.bond_law) interfaces = form_bond_interfaces(s.bonds, *s.bond_law, s.bodies);
   const BondModeEstimate est = bond_mode_estimate(s, interfaces);
   dt_bond_ = est.critical_dt();
   w_t_ = est.omega_translational;
@@ -88,8 +108,8 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   w_max_ = est.omega_max;
   double dt_contacts = dt_rayleigh_;
   if (m.topology != Topology::fully_bonded) {
-    contact_force_estimate_ = 10.0 * beam_.slope_N_per_m(c.rig.span_m) * so.stop_deflection_factor *
-                              c.evaluation.deflection_m;
+    contact_force_estimate_ = 10.0 * beam_.slope_N_per_m(case_.rig.span_m) * so.stop_deflection_factor *
+                              case_.evaluation.deflection_m;
     const ContactStepEstimate ce = contact_step_estimate(s, *s.sphere_wall, contact_force_estimate_);
     dt_contact_ = ce.critical_dt;
     contact_effective_mass_ = ce.effective_mass_kg;
@@ -101,59 +121,60 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
     dt_contacts = dt_contact_;
   }
   s.dt = so.time_step_s ? *so.time_step_s : so.dt_safety * std::min(dt_contacts, dt_bond_);
-  if (so.density_scaling && *so.density_scaling > 1 && so.method == SolverMethod::explicit_dynamics) {
-    // Raise the inertia where the step needs it, then estimate again: the step is the target or
-    // whatever the scaled bodies still limit it to, whichever is smaller.
-    const double target = *so.density_scaling * s.dt;
-    const ContactStepEstimate ce = contact_step_estimate(s, *s.sphere_wall, contact_force_estimate_);
-    const double S = ce.omega_normal * ce.omega_normal * ce.effective_mass_kg;
-    const DensityScaling d = scale_inertia_for_time_step(s, target / so.dt_safety, std::max(S, 0.0));
-    mass_scale_ = d.mass_factor_max;
-    inertia_scale_ = d.inertia_factor_max;
-    const BondModeEstimate scaled = bond_mode_estimate(s);
-    dt_bond_ = scaled.critical_dt();
-    w_t_ = scaled.omega_translational;
-    w_r_ = scaled.omega_rotational;
-    w_max_ = scaled.omega_max;
-    if (m.topology != Topology::fully_bonded) {
-      const ContactStepEstimate cs = contact_step_estimate(s, *s.sphere_wall, contact_force_estimate_);
-      dt_contact_ = cs.critical_dt;
-      contact_effective_mass_ = cs.effective_mass_kg;
-      dt_contacts = dt_contact_;
-    }
-    s.dt = std::min(target, so.dt_safety * std::min(dt_contacts, dt_bond_));
-  }
-  s.local_damping = so.local_damping;
-  // The quasi-static solver sums the bonds itself; the system then never steps them.
-  s.bond_evaluation = so.method == SolverMethod::quasi_static ? BondEvaluation::per_bond : so.bond_evaluation;
-  s.initialise();
-  if (so.method == SolverMethod::quasi_static) {
-    QuasiStaticSettings qs;
-    qs.band_lu = so.quasi_static_band_lu;
-    // Without friction nothing holds the straw along its axis (while it lies on the flat part of
-    // the supports), along the supports' width or in yaw about the load axis, and the symmetric
-    // rig loads none of these rigid motions: they are held out of the solve (the held load that
-    // each run reports shows that they carried nothing).
-    if (m.straw_steel.static_friction == 0) {
-      qs.held_motions.push_back({Vec3::UnitX(), Vec3::Zero(), Vec3::Zero()});
-      qs.held_motions.push_back({Vec3::UnitY(), Vec3::Zero(), Vec3::Zero()});
-      qs.held_motions.push_back({Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()});
-    }
-    quasi_static_ = std::make_unique<QuasiStaticSolver>(s, qs, std::move(interfaces));
-  }
+  if (so.density_scaling && *so.density_scaling > 1 && so.method == SolverMethod::explicit_dynamics)
+    scale_density(dt_contacts);
+}
 
-  if (so.loading_speed_m_per_s) {
-    speed_ = *so.loading_speed_m_per_s;
-  } else if (so.loading_periods) {
-    // Sweeps: the centreline's stop deflection over N first bending periods (the indenter travels
-    // further, so the loading lasts longer than N T1).
-    if (!(t1_ > 0))
-      throw InputError(c.source, 0, "[dem.solver] loading_periods",
-                       "needs the straw's first bending period, which the fully bonded topology does not predict");
-    speed_ = so.stop_deflection_factor * c.evaluation.deflection_m / (*so.loading_periods * t1_);
-  } else {
-    speed_ = c.rig.speed_m_per_s;
+/// Density scaling: raise the inertia where the step needs it, then estimate again: the step is the
+/// target or whatever the scaled bodies still limit it to, whichever is smaller.
+void ThreePointBending::scale_density(double dt_contacts) {
+  const SolverSettings& so = case_.solver;
+  System& s = system_;
+  const double target = *so.density_scaling * s.dt;
+  const ContactStepEstimate ce = contact_step_estimate(s, *s.sphere_wall, contact_force_estimate_);
+  const double S = ce.omega_normal * ce.omega_normal * ce.effective_mass_kg;
+  const DensityScaling d = scale_inertia_for_time_step(s, target / so.dt_safety, std::max(S, 0.0));
+  mass_scale_ = d.mass_factor_max;
+  inertia_scale_ = d.inertia_factor_max;
+  const BondModeEstimate scaled = bond_mode_estimate(s);
+  dt_bond_ = scaled.critical_dt();
+  w_t_ = scaled.omega_translational;
+  w_r_ = scaled.omega_rotational;
+  w_max_ = scaled.omega_max;
+  if (case_.model.topology != Topology::fully_bonded) {
+    const ContactStepEstimate cs = contact_step_estimate(s, *s.sphere_wall, contact_force_estimate_);
+    dt_contact_ = cs.critical_dt;
+    contact_effective_mass_ = cs.effective_mass_kg;
+    dt_contacts = dt_contact_;
   }
+  s.dt = std::min(target, so.dt_safety * std::min(dt_contacts, dt_bond_));
+}
+
+void ThreePointBending::make_quasi_static_solver(std::vector<BondInterface> interfaces) {
+  QuasiStaticSettings qs;
+  qs.band_lu = case_.solver.quasi_static_band_lu;
+  // Without friction nothing holds the straw along its axis (while it lies on the flat part of
+  // the supports), along the supports' width or in yaw about the load axis, and the symmetric
+  // rig loads none of these rigid motions: they are held out of the solve (the held load that
+  // each run reports shows that they carried nothing).
+  if (case_.model.straw_steel.static_friction == 0) {
+    qs.held_motions.push_back({Vec3::UnitX(), Vec3::Zero(), Vec3::Zero()});
+    qs.held_motions.push_back({Vec3::UnitY(), Vec3::Zero(), Vec3::Zero()});
+    qs.held_motions.push_back({Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()});
+  }
+  quasi_static_ = std::make_unique<QuasiStaticSolver>(system_, qs, std::move(interfaces));
+}
+
+double ThreePointBending::loading_speed() const {
+  const SolverSettings& so = case_.solver;
+  if (so.loading_speed_m_per_s) return *so.loading_speed_m_per_s;
+  if (!so.loading_periods) return case_.rig.speed_m_per_s;
+  // Sweeps: the centreline's stop deflection over N first bending periods (the indenter travels
+  // further, so the loading lasts longer than N T1).
+  if (!(t1_ > 0))
+    throw InputError(case_.source, 0, "[dem.solver] loading_periods",
+                     "needs the straw's first bending period, which the fully bonded topology does not predict");
+  return so.stop_deflection_factor * case_.evaluation.deflection_m / (*so.loading_periods * t1_);
 }
 
 namespace {

@@ -45,6 +45,15 @@ class ThreePointBending {
   RunEstimate estimate(bool writes_output = false) const;
 
  private:
+  // Construction, in order.
+  void place_walls();
+  void find_reading_units();
+  void predict_beam();
+  void choose_time_step(const std::vector<BondInterface>& interfaces);
+  void scale_density(double dt_contacts);
+  void make_quasi_static_solver(std::vector<BondInterface> interfaces);
+  double loading_speed() const;
+
   struct Breakage {
     int seen = 0;           // bonds broken so far
     double peak_force = 0;  // N
