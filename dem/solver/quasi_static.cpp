@@ -199,8 +199,25 @@ double QuasiStaticSolver::evaluate(bool with_tangent) {
     residual_.segment<3>(6 * i) += f;
     load_scale_ += f.norm();
   }
+  add_bond_interfaces(with_tangent);
+  add_wall_contacts(with_tangent);
+  for (std::size_t i = 0; i < nb; ++i) {
+    const RigidBody& b = s_.bodies[i];
+    if (b.fixed_translation) residual_.segment<3>(6 * i).setZero();
+    if (b.fixed_rotation) residual_.segment<3>(6 * i + 3).setZero();
+  }
+  // The residual in scaled units (moments / length scale); the held motions' share is carried by
+  // their guide, not asked of the bodies.
+  Eigen::VectorXd scaled = residual_;
+  for (std::size_t i = 0; i < nb; ++i) scaled.segment<3>(6 * i + 3) /= length_scale_;
+  const double before = scaled.norm();
+  remove_held(scaled);
+  held_load_ = std::sqrt(std::max(0.0, before * before - scaled.squaredNorm()));
+  return scaled.norm();
+}
 
-  // Bond interfaces, total co-rotated form.
+/// Bond interfaces, total co-rotated form.
+void QuasiStaticSolver::add_bond_interfaces(bool with_tangent) {
   for (std::size_t k = 0; k < interfaces_.size(); ++k) {
     BondInterface& f = interfaces_[k];
     const RigidBody& A = s_.bodies[f.body_a];
@@ -236,8 +253,10 @@ double QuasiStaticSolver::evaluate(bool with_tangent) {
     tangent_->add(tangent_->interface_blocks[k][0], KT.block<6, 6>(0, 6));
     tangent_->add(tangent_->interface_blocks[k][1], KT.block<6, 6>(6, 0));
   }
+}
 
-  // Sphere-wall contacts.
+/// Sphere-wall contacts: Hertz-Mindlin's static force on the committed histories.
+void QuasiStaticSolver::add_wall_contacts(bool with_tangent) {
   for (auto& w : s_.walls) w.force.setZero();
   s_.wall_loads.clear();
   trial_xi_.assign(contacts_.size(), Vec3::Zero());
@@ -282,19 +301,6 @@ double QuasiStaticSolver::evaluate(bool with_tangent) {
       tangent_->add(bi, -block);
     }
   }
-  for (std::size_t i = 0; i < nb; ++i) {
-    const RigidBody& b = s_.bodies[i];
-    if (b.fixed_translation) residual_.segment<3>(6 * i).setZero();
-    if (b.fixed_rotation) residual_.segment<3>(6 * i + 3).setZero();
-  }
-  // The residual in scaled units (moments / length scale); the held motions' share is carried by
-  // their guide, not asked of the bodies.
-  Eigen::VectorXd scaled = residual_;
-  for (std::size_t i = 0; i < nb; ++i) scaled.segment<3>(6 * i + 3) /= length_scale_;
-  const double before = scaled.norm();
-  remove_held(scaled);
-  held_load_ = std::sqrt(std::max(0.0, before * before - scaled.squaredNorm()));
-  return scaled.norm();
 }
 
 std::vector<Eigen::VectorXd> QuasiStaticSolver::held_basis() const {

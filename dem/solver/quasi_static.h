@@ -100,6 +100,8 @@ class QuasiStaticSolver {
   bool candidates_stale() const;
   /// Residual (and tangent) at the bodies' current state, relative to the committed one.
   double evaluate(bool with_tangent);
+  void add_bond_interfaces(bool with_tangent);  // evaluate()'s parts, in order
+  void add_wall_contacts(bool with_tangent);
   bool solve_linear(bool refactor);
   void hold_step();  // the step without the held motions
   void apply_step(double alpha);
