@@ -56,8 +56,15 @@ void write_csv(const std::string& path, const CsvTable& table) {
 }
 
 CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_csv(text.str(), path);
+}
+
+CsvTable parse_csv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   CsvTable t;
   std::string line;
   int line_no = 0;

@@ -21,6 +21,8 @@ struct CsvTable {
 void write_csv(const std::string& path, const CsvTable& table);
 /// Read a CSV written by write_csv (a header row, then numbers); errors name file, line, column.
 CsvTable read_csv(const std::string& path);
+/// The same from the file's text; errors name `path`.
+CsvTable parse_csv(const std::string& text, const std::string& path);
 /// Index of a named column; throws naming the file and the columns it has.
 std::size_t column_index(const CsvTable& table, const std::string& name, const std::string& file);
 

@@ -94,234 +94,338 @@ DesignTable design_table(const std::vector<DesignRun>& design, const std::vector
   return t;
 }
 
+/// The refinement's run budget ([calibration] refine_max_runs) is spent.
+struct RefineBudgetExhausted : std::runtime_error {
+  RefineBudgetExhausted() : std::runtime_error("the refinement's run budget is spent") {}
+};
+
+/// Model runs along the refined factor (the others at the picked values), by coded level, each once
+/// and each stored as a sweep run under OUT/refine, so a rerun reuses them.
+class FactorRuns {
+ public:
+  FactorRuns(const PipelineOptions& o, const CalibrationSettings& s, const PickedSolution& picked, double E_picked,
+             const RunModel& model)
+      : o_(o), s_(s), picked_(picked), model_(model) {
+    evaluated_[picked.coded(s.refine_factor)] = E_picked;
+  }
+  double E_at(double u) {
+    if (auto it = evaluated_.find(u); it != evaluated_.end()) return it->second;
+    if (runs_ >= s_.refine_max_runs) throw RefineBudgetExhausted();
+    const int r = s_.refine_factor;
+    std::vector<double> actual(picked_.actual.data(), picked_.actual.data() + s_.factors.size());
+    actual[r] = s_.factors[r].coding().actual(u);
+    char id[32];
+    std::snprintf(id, sizeof id, "refine-%02d", ++runs_);
+    PipelineOptions ro = o_;
+    ro.distribution = Distribution{};
+    SweepOptions so = sweep_options(ro, o_.out_dir + "/refine", "refine");
+    so.progress = false;
+    const auto out = run_sweep({{id, run_parameters(s_.factors, actual)}}, model_, so);
+    const double E = modulus_of(out.results[0], std::string("refinement run ") + id);
+    evaluated_[u] = E;
+    return E;
+  }
+  const std::map<double, double>& evaluated() const { return evaluated_; }  // coded u -> model E
+  int runs() const { return runs_; }
+
+ private:
+  const PipelineOptions& o_;
+  const CalibrationSettings& s_;
+  const PickedSolution& picked_;
+  const RunModel& model_;
+  std::map<double, double> evaluated_;
+  int runs_ = 0;
+};
+
+/// The evaluated level nearest the target so far.
+struct BestLevel {
+  double u, E, target;
+  void offer(double u_new, double E_new) {
+    if (std::fabs(E_new / target - 1) < std::fabs(E / target - 1)) u = u_new, E = E_new;
+  }
+};
+
+/// GSL's Brent root finder on f over [a, b]; stops when `done(u)` says so after an iteration (returns
+/// true), or when the iteration fails or has run 100 times (returns false).  GSL calls back through C
+/// frames: the callback must not throw, so it parks the exception (a failed run, or the budget) and
+/// returns NaN, which stops the iteration; the exception is rethrown here.
+bool brent_until(const std::function<double(double)>& f, double a, double b, const std::function<bool(double)>& done) {
+  struct Ctx {
+    std::function<double(double)> f;
+    std::exception_ptr error;
+  } ctx{f, nullptr};
+  gsl_function F{[](double x, void* p) {
+                   auto* c = static_cast<Ctx*>(p);
+                   try {
+                     return c->f(x);
+                   } catch (...) {
+                     c->error = std::current_exception();
+                     return std::numeric_limits<double>::quiet_NaN();
+                   }
+                 },
+                 &ctx};
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  gsl_root_fsolver* solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  gsl_root_fsolver_set(solver, &F, std::min(a, b), std::max(a, b));
+  bool stopped = false;
+  for (int it = 0; it < 100 && !stopped; ++it) {
+    if (gsl_root_fsolver_iterate(solver) != GSL_SUCCESS || ctx.error) break;
+    stopped = done(gsl_root_fsolver_root(solver));
+  }
+  gsl_root_fsolver_free(solver);
+  gsl_set_error_handler(old);
+  if (ctx.error) std::rethrow_exception(ctx.error);
+  return stopped;
+}
+
+/// The search along the factor from the picked point (best.E: the model there); returns its status.
+std::string search_along_factor(FactorRuns& runs, BestLevel& best, const ResponseSurfaceFit& fit,
+                                const PickedSolution& picked, int r, double tolerance) {
+  const double E_picked = best.E, target = best.target;
+  auto converged = [&](double E) { return std::fabs(E / target - 1.0) <= tolerance; };
+  // Second point: where the regression predicts target^2 / E_picked, i.e. the target corrected
+  // by the model-to-regression ratio seen at the picked point.
+  const double u0 = picked.coded(r);
+  double u1 = E_picked < target ? 1.0 : -1.0;
+  const double aim = target * target / E_picked;
+  if (fit.transform.defined_at(aim)) {
+    const auto roots = roots_along(fit, picked.coded, r, aim);
+    for (double c : roots)
+      if (u1 == (E_picked < target ? 1.0 : -1.0) || std::fabs(c - u0) < std::fabs(u1 - u0)) u1 = c;
+  }
+  auto f = [&](double u) { return std::log(runs.E_at(u) / target); };
+  double a = u0, b = u1;
+  double fa = f(a), fb = f(b);
+  // Widen towards the box edge until the sign changes.
+  while (fa * fb > 0 && std::fabs(b) < 1.0) {
+    const double nb = std::clamp(b + 2.0 * (b - a), -1.0, 1.0);
+    a = b, fa = fb;
+    b = nb, fb = f(b);
+  }
+  for (const auto& [u, E] : runs.evaluated()) best.offer(u, E);
+  if (fa * fb > 0) return "the model does not reach the target along this factor inside the design box";
+  if (converged(best.E)) return "converged";
+  const bool done = brent_until(f, a, b, [&](double u) {
+    best.offer(u, runs.E_at(u));  // already evaluated by the iteration
+    return converged(best.E);
+  });
+  return done ? "converged" : "run budget exhausted";
+}
+
 // One-factor refinement with model runs (each stored as a sweep run, so a rerun reuses them).
 nlohmann::json refine_with_model(const PipelineOptions& o, const CalibrationSettings& s, const ResponseSurfaceFit& fit,
                                  const PickedSolution& picked, double E_picked, double target, const RunModel& model) {
   const int r = s.refine_factor;
   const int k = static_cast<int>(s.factors.size());
-  const std::string dir = o.out_dir + "/refine";
-  std::map<double, double> evaluated;  // coded u -> model E
-  evaluated[picked.coded(r)] = E_picked;
-  int runs = 0;
-  auto E_at = [&](double u) {
-    if (auto it = evaluated.find(u); it != evaluated.end()) return it->second;
-    if (runs >= s.refine_max_runs) throw std::runtime_error("budget");
-    std::vector<double> actual(picked.actual.data(), picked.actual.data() + k);
-    actual[r] = s.factors[r].coding().actual(u);
-    char id[32];
-    std::snprintf(id, sizeof id, "refine-%02d", ++runs);
-    PipelineOptions ro = o;
-    ro.distribution = Distribution{};
-    SweepOptions so = sweep_options(ro, dir, "refine");
-    so.progress = false;
-    const auto out = run_sweep({{id, run_parameters(s.factors, actual)}}, model, so);
-    const double E = modulus_of(out.results[0], std::string("refinement run ") + id);
-    evaluated[u] = E;
-    return E;
-  };
+  FactorRuns runs(o, s, picked, E_picked, model);
+  BestLevel best{picked.coded(r), E_picked, target};
   const double tol = s.refine_tolerance;
-  auto converged = [&](double E) { return std::fabs(E / target - 1.0) <= tol; };
   nlohmann::json j = {{"factor", s.factors[r].column()}, {"tolerance", tol}, {"max_runs", s.refine_max_runs}};
-  double u_best = picked.coded(r), E_best = E_picked;
   std::string status;
   try {
-    if (converged(E_picked)) {
-      status = "the picked point is already within tolerance";
-    } else {
-      // Second point: where the regression predicts target^2 / E_picked, i.e. the target corrected
-      // by the model-to-regression ratio seen at the picked point.
-      const double u0 = picked.coded(r);
-      double u1 = E_picked < target ? 1.0 : -1.0;
-      const double aim = target * target / E_picked;
-      if (fit.transform.defined_at(aim)) {
-        const auto roots = roots_along(fit, picked.coded, r, aim);
-        for (double c : roots)
-          if (u1 == (E_picked < target ? 1.0 : -1.0) || std::fabs(c - u0) < std::fabs(u1 - u0)) u1 = c;
-      }
-      auto f = [&](double u) { return std::log(E_at(u) / target); };
-      double a = u0, b = u1;
-      double fa = f(a), fb = f(b);
-      // Widen towards the box edge until the sign changes.
-      while (fa * fb > 0 && std::fabs(b) < 1.0) {
-        const double nb = std::clamp(b + 2.0 * (b - a), -1.0, 1.0);
-        a = b, fa = fb;
-        b = nb, fb = f(b);
-      }
-      for (const auto& [u, E] : evaluated)
-        if (std::fabs(E / target - 1) < std::fabs(E_best / target - 1)) u_best = u, E_best = E;
-      if (fa * fb > 0) {
-        status = "the model does not reach the target along this factor inside the design box";
-      } else if (converged(E_best)) {
-        status = "converged";
-      } else {
-        // GSL calls back through C frames: the callback must not throw, so it parks the
-        // exception (a failed run, or the budget) and returns NaN, which stops the iteration.
-        struct Ctx {
-          std::function<double(double)> f;
-          std::exception_ptr error;
-        } ctx{f, nullptr};
-        gsl_function F{[](double x, void* p) {
-                         auto* c = static_cast<Ctx*>(p);
-                         try {
-                           return c->f(x);
-                         } catch (...) {
-                           c->error = std::current_exception();
-                           return std::numeric_limits<double>::quiet_NaN();
-                         }
-                       },
-                       &ctx};
-        gsl_error_handler_t* old = gsl_set_error_handler_off();
-        gsl_root_fsolver* solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-        gsl_root_fsolver_set(solver, &F, std::min(a, b), std::max(a, b));
-        status = "run budget exhausted";
-        for (int it = 0; it < 100; ++it) {
-          if (gsl_root_fsolver_iterate(solver) != GSL_SUCCESS || ctx.error) break;
-          const double u = gsl_root_fsolver_root(solver);
-          const double E = E_at(u);  // already evaluated by the iteration
-          if (std::fabs(E / target - 1) < std::fabs(E_best / target - 1)) u_best = u, E_best = E;
-          if (converged(E_best)) {
-            status = "converged";
-            break;
-          }
-        }
-        gsl_root_fsolver_free(solver);
-        gsl_set_error_handler(old);
-        if (ctx.error) std::rethrow_exception(ctx.error);
-      }
-    }
-  } catch (const std::runtime_error& e) {
-    if (std::string(e.what()) != "budget") throw;
+    status = std::fabs(E_picked / target - 1.0) <= tol ? "the picked point is already within tolerance"
+                                                       : search_along_factor(runs, best, fit, picked, r, tol);
+  } catch (const RefineBudgetExhausted&) {
     status = "run budget exhausted";
   }
-  for (const auto& [u, E] : evaluated)
-    if (std::fabs(E / target - 1) < std::fabs(E_best / target - 1)) u_best = u, E_best = E;
+  for (const auto& [u, E] : runs.evaluated()) best.offer(u, E);
   j["status"] = status;
-  j["extra_model_runs"] = runs;
+  j["extra_model_runs"] = runs.runs();
   for (int f = 0; f < k; ++f)
-    j["actual"][s.factors[f].column()] = f == r ? s.factors[r].coding().actual(u_best) : picked.actual(f);
-  j["E_GPa"] = E_best;
-  j["relative_error_to_target"] = (E_best - target) / target;
+    j["actual"][s.factors[f].column()] = f == r ? s.factors[r].coding().actual(best.u) : picked.actual(f);
+  j["E_GPa"] = best.E;
+  j["relative_error_to_target"] = (best.E - target) / target;
   nlohmann::json trace = nlohmann::json::array();
-  for (const auto& [u, E] : evaluated) trace.push_back({{s.factors[r].column(), s.factors[r].coding().actual(u)}, {"E_GPa", E}});
+  for (const auto& [u, E] : runs.evaluated())
+    trace.push_back({{s.factors[r].column(), s.factors[r].coding().actual(u)}, {"E_GPa", E}});
   j["evaluations"] = trace;
   return j;
 }
 
 }  // namespace
 
+namespace {
+
+/// One panel of Fig. 5: its table (as the CSV file holds it), its plot, its summary.
+struct Fig5Panel {
+  std::string stem;  // OUT/fig5X_SYMBOL
+  CsvTable csv;
+  Plot plot;
+};
+
+/// The sensitivity step's results (written by write_sensitivity).
+struct SensitivityResult {
+  std::string table_csv;  // sensitivity.csv
+  std::vector<Fig5Panel> panels;
+  nlohmann::json summary;  // sensitivity.json
+};
+
+/// A table with its numbers as its CSV file holds them (CsvTable::to_string's precision): the plots
+/// and summaries show what the file says.
+CsvTable as_written(const CsvTable& t, const std::string& name) { return parse_csv(t.to_string(), name); }
+
+Fig5Panel fig5_panel(const CalibrationFactor& fac, std::size_t f, const std::vector<DesignRun>& design,
+                     const DesignTable& t, const PipelineOptions& o) {
+  const char* panel = "abcdefgh";
+  Fig5Panel out;
+  out.csv.columns = {fac.column(), "E_GPa"};
+  for (std::size_t i = 0; i < design.size(); ++i)
+    if (design[i].group == fac.symbol) out.csv.rows.push_back({design[i].actual[f], t.response(i)});
+  out.stem = o.out_dir + "/fig5" + std::string(1, panel[f % 8]) + "_" + fac.symbol;
+  const CsvTable back = as_written(out.csv, out.stem + ".csv");
+  Plot& p = out.plot;
+  p.title = std::string("Fig. 5") + panel[f % 8] + ": modulus against " + fac.symbol + " (" + o.model + ")";
+  p.x_label = fac.symbol + " (" + fac.unit + ")";
+  p.y_label = "E (GPa)";
+  p.log_x = fac.log_axis;
+  PlotSeries ser;
+  ser.label = o.model;
+  ser.style = "linespoints";
+  for (const auto& r : back.rows) {
+    ser.x.push_back(r[0]);
+    ser.y.push_back(r[1]);
+  }
+  p.series.push_back(ser);
+  // Section 3.2 quotes the modulus at the lowest and highest level of each sweep.
+  if (!fac.paper_end_E_GPa.empty()) {  // [[calibration.factor]] paper_end_E_GPa
+    PlotSeries quoted;
+    quoted.label = "paper, section 3.2 (end values)";
+    quoted.style = "points";
+    quoted.y = fac.paper_end_E_GPa;
+    quoted.x = {fac.sensitivity_levels.front(), fac.sensitivity_levels.back()};
+    p.series.push_back(quoted);
+  }
+  return out;
+}
+
+nlohmann::json fig5_panel_summary(const CalibrationFactor& fac, const Fig5Panel& panel) {
+  double lo = 1e300, hi = -1e300;
+  for (double y : panel.plot.series.front().y) lo = std::min(lo, y), hi = std::max(hi, y);
+  nlohmann::json pj = {{"factor", fac.symbol},
+                       {"csv", panel.stem + ".csv"},
+                       {"svg", panel.stem + ".svg"},
+                       {"E_min_GPa", lo},
+                       {"E_max_GPa", hi}};
+  if (panel.plot.series.size() > 1) pj["paper_E_GPa_at_lowest_and_highest_level"] = panel.plot.series[1].y;
+  return pj;
+}
+
+void write_sensitivity(const std::string& dir, const SensitivityResult& r) {
+  write_file_atomic(dir + "/sensitivity.csv", r.table_csv);
+  for (const Fig5Panel& panel : r.panels) {
+    write_csv(panel.stem + ".csv", panel.csv);
+    write_plot(panel.stem + ".svg", panel.plot);
+    write_plot(panel.stem + ".png", panel.plot);
+  }
+  write_json(dir + "/sensitivity.json", r.summary);
+}
+
+}  // namespace
 
 nlohmann::json run_sensitivity(const PipelineOptions& o) {
   const CalibrationSettings s = load_settings(o.case_path);
   const RunModel model = make_model(o.model, o.case_path);
   const auto design = single_factor_design(s.factors);
   const auto outcome = run_sweep(sweep_runs(design, s.factors), model, sweep_options(o, o.out_dir, "sensitivity"));
-  nlohmann::json summary = {{"runs", design.size()},          {"executed", outcome.executed},
-                            {"reused", outcome.reused},       {"wall_s", outcome.wall_s},
-                            {"model", o.model},               {"out", o.out_dir}};
-  if (o.distribution.rank != 0) return summary;
+  SensitivityResult r;
+  r.summary = {{"runs", design.size()},    {"executed", outcome.executed},
+               {"reused", outcome.reused}, {"wall_s", outcome.wall_s},
+               {"model", o.model},         {"out", o.out_dir}};
+  if (o.distribution.rank != 0) return r.summary;
 
   const DesignTable t = design_table(design, s.factors, outcome.results, o.out_dir);
-  write_file_atomic(o.out_dir + "/sensitivity.csv",
-                    design_table_csv(t, "Table 2 single-factor design, model " + o.model + ", case " + o.case_path));
-  // Fig. 5: one panel per factor, from its own CSV (plots rebuild from these files).
-  const char* panel = "abcdefgh";
+  r.table_csv = design_table_csv(t, "Table 2 single-factor design, model " + o.model + ", case " + o.case_path);
+  // Fig. 5: one panel per factor.
   nlohmann::json panels = nlohmann::json::array();
   for (std::size_t f = 0; f < s.factors.size(); ++f) {
-    const auto& fac = s.factors[f];
-    CsvTable csv;
-    csv.columns = {fac.column(), "E_GPa"};
-    for (std::size_t i = 0; i < design.size(); ++i)
-      if (design[i].group == fac.symbol) csv.rows.push_back({design[i].actual[f], t.response(i)});
-    const std::string stem = o.out_dir + "/fig5" + std::string(1, panel[f % 8]) + "_" + fac.symbol;
-    write_csv(stem + ".csv", csv);
-    const CsvTable back = read_csv(stem + ".csv");
-    Plot p;
-    p.title = std::string("Fig. 5") + panel[f % 8] + ": modulus against " + fac.symbol + " (" + o.model + ")";
-    p.x_label = fac.symbol + " (" + fac.unit + ")";
-    p.y_label = "E (GPa)";
-    p.log_x = fac.log_axis;
-    PlotSeries ser;
-    ser.label = o.model;
-    ser.style = "linespoints";
-    for (const auto& r : back.rows) {
-      ser.x.push_back(r[0]);
-      ser.y.push_back(r[1]);
-    }
-    p.series.push_back(ser);
-    // Section 3.2 quotes the modulus at the lowest and highest level of each sweep.
-    PlotSeries quoted;
-    quoted.label = "paper, section 3.2 (end values)";
-    quoted.style = "points";
-    if (!fac.paper_end_E_GPa.empty()) {  // [[calibration.factor]] paper_end_E_GPa
-      quoted.y = fac.paper_end_E_GPa;
-      quoted.x = {fac.sensitivity_levels.front(), fac.sensitivity_levels.back()};
-      p.series.push_back(quoted);
-    }
-    write_plot(stem + ".svg", p);
-    write_plot(stem + ".png", p);
-    double lo = 1e300, hi = -1e300;
-    for (double y : ser.y) lo = std::min(lo, y), hi = std::max(hi, y);
-    nlohmann::json pj = {{"factor", fac.symbol}, {"csv", stem + ".csv"}, {"svg", stem + ".svg"},
-                         {"E_min_GPa", lo}, {"E_max_GPa", hi}};
-    if (!quoted.y.empty()) pj["paper_E_GPa_at_lowest_and_highest_level"] = quoted.y;
-    panels.push_back(pj);
+    r.panels.push_back(fig5_panel(s.factors[f], f, design, t, o));
+    panels.push_back(fig5_panel_summary(s.factors[f], r.panels.back()));
   }
-  summary["panels"] = panels;
-  summary["quality_warnings"] = quality_warnings(design, outcome.results);
-  write_json(o.out_dir + "/sensitivity.json", summary);
-  return summary;
+  r.summary["panels"] = panels;
+  r.summary["quality_warnings"] = quality_warnings(design, outcome.results);
+  write_sensitivity(o.out_dir, r);
+  return r.summary;
 }
 
-nlohmann::json run_bbd(const PipelineOptions& o) {
+namespace {
+
+/// The Box-Behnken step's results (written by write_bbd).
+struct BbdResult {
+  std::string table4_csv;        // table4.csv: actual units, the input of `straw anova` and of calibrate
+  std::string table4_coded_csv;  // table4_coded.csv: Table 4 as printed
+  nlohmann::json anova;          // anova.json
+  std::string anova_text;        // anova.txt
+  nlohmann::json summary;        // bbd.json
+};
+
+/// Table 4 as printed: coded levels and the modulus.
+std::string table4_coded_csv(const std::vector<DesignRun>& design, const std::vector<CalibrationFactor>& factors,
+                             const DesignTable& t) {
+  std::ostringstream c;
+  c.precision(10);
+  c << "run";
+  for (const auto& f : factors) c << "," << f.symbol << "_coded";
+  c << ",E_GPa\n";
+  for (std::size_t i = 0; i < design.size(); ++i) {
+    c << i + 1;
+    for (double x : design[i].coded) c << "," << x;
+    c << "," << t.response(i) << "\n";
+  }
+  return c.str();
+}
+
+void write_bbd(const std::string& dir, const BbdResult& r) {
+  write_file_atomic(dir + "/table4.csv", r.table4_csv);
+  write_file_atomic(dir + "/table4_coded.csv", r.table4_coded_csv);
+  write_json(dir + "/anova.json", r.anova);
+  write_file_atomic(dir + "/anova.txt", r.anova_text);
+  write_json(dir + "/bbd.json", r.summary);
+}
+
+/// The BBD sweep and its analysis; writes the result files on rank 0 (other ranks only help with the sweep).
+BbdResult bbd_step(const PipelineOptions& o) {
   const CalibrationSettings s = load_settings(o.case_path);
   const RunModel model = make_model(o.model, o.case_path);
   const auto design = box_behnken(s.factors, s.centre_points);
   const auto outcome = run_sweep(sweep_runs(design, s.factors), model, sweep_options(o, o.out_dir, "bbd"));
-  nlohmann::json summary = {{"runs", design.size()},    {"executed", outcome.executed},
-                            {"reused", outcome.reused}, {"replicates_shared", outcome.replicates},
-                            {"wall_s", outcome.wall_s}, {"model", o.model}};
-  if (o.distribution.rank != 0) return summary;
+  BbdResult r;
+  r.summary = {{"runs", design.size()},    {"executed", outcome.executed},
+               {"reused", outcome.reused}, {"replicates_shared", outcome.replicates},
+               {"wall_s", outcome.wall_s}, {"model", o.model}};
+  if (o.distribution.rank != 0) return r;
 
   const DesignTable t = design_table(design, s.factors, outcome.results, o.out_dir + "/table4.csv");
-  write_file_atomic(o.out_dir + "/table4.csv",
-                    design_table_csv(t, "Box-Behnken design (Table 3 levels), model " + o.model + ", case " +
-                                            o.case_path + "\nanalyse with: straw anova " + o.out_dir +
-                                            "/table4.csv --transform " + s.transform.name() + " --shift " +
-                                            std::to_string(s.transform.shift)));
-  // Table 4 as printed: coded levels and the modulus.
-  {
-    std::ostringstream c;
-    c.precision(10);
-    c << "run";
-    for (const auto& f : s.factors) c << "," << f.symbol << "_coded";
-    c << ",E_GPa\n";
-    for (std::size_t i = 0; i < design.size(); ++i) {
-      c << i + 1;
-      for (double x : design[i].coded) c << "," << x;
-      c << "," << t.response(i) << "\n";
-    }
-    write_file_atomic(o.out_dir + "/table4_coded.csv", c.str());
-  }
+  r.table4_csv = design_table_csv(t, "Box-Behnken design (Table 3 levels), model " + o.model + ", case " + o.case_path +
+                                         "\nanalyse with: straw anova " + o.out_dir + "/table4.csv --transform " +
+                                         s.transform.name() + " --shift " + std::to_string(s.transform.shift));
+  r.table4_coded_csv = table4_coded_csv(design, s.factors, t);
   std::vector<CodedFactor> coding;
   for (const auto& f : s.factors) coding.push_back(f.coding());
   const ResponseSurfaceFit fit = fit_quadratic(t, s.transform, coding);
-  nlohmann::json j = fit.to_json();
+  r.anova = fit.to_json();
   try {
-    j["box_cox"] = box_cox(t, s.transform.shift, coding).to_json();
+    r.anova["box_cox"] = box_cox(t, s.transform.shift, coding).to_json();
   } catch (const std::exception& e) {
-    j["box_cox"] = {{"why_not", e.what()}};
+    r.anova["box_cox"] = {{"why_not", e.what()}};
   }
-  write_json(o.out_dir + "/anova.json", j);
-  write_file_atomic(o.out_dir + "/anova.txt", fit.report());
-  summary["r_squared"] = fit.r_squared;
-  summary["quality_warnings"] = quality_warnings(design, outcome.results);
-  summary["adeq_precision"] = fit.adeq_precision.to_json();
-  summary["table4_csv"] = o.out_dir + "/table4.csv";
-  write_json(o.out_dir + "/bbd.json", summary);
-  return summary;
+  r.anova_text = fit.report();
+  r.summary["r_squared"] = fit.r_squared;
+  r.summary["quality_warnings"] = quality_warnings(design, outcome.results);
+  r.summary["adeq_precision"] = fit.adeq_precision.to_json();
+  r.summary["table4_csv"] = o.out_dir + "/table4.csv";
+  write_bbd(o.out_dir, r);
+  return r;
 }
 
-nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const CalibrateOptions& c) {
+}  // namespace
+
+nlohmann::json run_bbd(const PipelineOptions& o) { return bbd_step(o).summary; }
+
+namespace {
+
+/// The closed-form route's result as calibration_closed_form.json holds it (plus "text"); the validation
+/// run is stored as a sweep run under OUT/validation.
+nlohmann::json closed_form_calibration(const PipelineOptions& o, const CalibrateOptions& c) {
   const CalibrationSettings s = load_settings(o.case_path);
   const double target = c.target_GPa.value_or(s.target_GPa);
   if (!(target > 0)) throw InputError("command line", 0, "--target-GPa", "must be positive");
@@ -350,6 +454,13 @@ nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const Calibra
   }
   result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result["text"] = txt.str();
+  return result;
+}
+
+}  // namespace
+
+nlohmann::json run_calibrate_closed_form(const PipelineOptions& o, const CalibrateOptions& c) {
+  const nlohmann::json result = closed_form_calibration(o, c);
   make_directories(o.out_dir);
   write_json(o.out_dir + "/calibration_closed_form.json", result);
   return result;
@@ -553,47 +664,59 @@ std::string calibration_text(const nlohmann::json& result, const PipelineOptions
 
 }  // namespace
 
-nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c) {
-  if (c.route == "closed-form") return run_calibrate_closed_form(o, c);
-  const CalibrationSettings s = load_settings(o.case_path);
-  const double target = c.target_GPa.value_or(s.target_GPa);
-  const double sd = c.target_sd_GPa.value_or(s.target_sd_GPa);
-  if (!(target > 0)) throw InputError("command line", 0, "--target-GPa", "must be positive");
-  if (!(sd >= 0)) throw InputError("command line", 0, "--sd-GPa", "must be non-negative");
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
 
-  PipelineOptions bo = o;
-  bo.out_dir = c.bbd_dir.empty() ? o.out_dir + "/bbd" : c.bbd_dir;
-  const nlohmann::json bbd = run_bbd(bo);
-  if (o.distribution.rank != 0) {
-    return bbd;  // ranks > 0 only help with the BBD sweep
+/// The regression route's results (written by write_calibration).
+struct CalibrationRun {
+  nlohmann::json result;             // calibration.json
+  std::string surface_csv;           // solution_surface.csv
+  std::optional<Plot> surface_plot;  // solution_surface.{svg,png} (three factors)
+  std::string text;                  // calibration.txt
+};
+
+void write_calibration(const std::string& dir, const CalibrationRun& r) {
+  write_file_atomic(dir + "/solution_surface.csv", r.surface_csv);
+  if (r.surface_plot) {
+    write_plot(dir + "/solution_surface.svg", *r.surface_plot);
+    write_plot(dir + "/solution_surface.png", *r.surface_plot);
   }
-  const DesignTable t = read_design_table(bo.out_dir + "/table4.csv");
-  std::vector<CodedFactor> coding;
-  for (const auto& f : s.factors) coding.push_back(f.coding());
-  const ResponseSurfaceFit fit = fit_quadratic(t, s.transform, coding);
-  const int k = static_cast<int>(s.factors.size());
+  write_json(dir + "/calibration.json", r.result);
+  write_file_atomic(dir + "/calibration.txt", r.text);
+}
 
-  // The solution surface: sampled in every chart (solve for each factor in turn).
-  nlohmann::json result;
+/// The paper's point ([calibration.paper]) on the fitted surface, for reference.
+nlohmann::json paper_point_json(const ResponseSurfaceFit& fit, const CalibrationSettings& s,
+                                const Eigen::VectorXd& paper) {
+  nlohmann::json pj;
+  for (std::size_t f = 0; f < s.factors.size(); ++f) pj[s.factors[f].column()] = paper(f);
+  pj["predicted_E_GPa"] = fit.predict_actual(paper);
+  pj["paper_simulated_E_GPa"] = s.paper->simulated_E_GPa;
+  return pj;
+}
+
+/// From the fitted surface to the calibrated point: the solution surface, the pick, the uncertainty,
+/// the validation runs and the refinement (model runs stored as sweep runs under OUT).
+CalibrationRun regression_route(const PipelineOptions& o, const CalibrateOptions& c, const CalibrationSettings& s,
+                                const ResponseSurfaceFit& fit, const std::string& bbd_dir, double target, double sd) {
+  const int k = static_cast<int>(s.factors.size());
+  CalibrationRun run;
+  nlohmann::json& result = run.result;
   result["target_GPa"] = target;
   result["target_sd_GPa"] = sd;
   result["transform"] = fit.transform.describe("E_GPa");
   result["equation_actual"] = fit.equation_actual();
-  result["bbd_dir"] = bo.out_dir;
+  result["bbd_dir"] = bbd_dir;
+  // The solution surface: sampled in every chart (solve for each factor in turn).
   const SolutionSurface surface = solution_surface(fit, s, target);
-  const int points = surface.points;
-  write_file_atomic(o.out_dir + "/solution_surface.csv", surface.csv);
-  result["solution_surface"] = {{"csv", o.out_dir + "/solution_surface.csv"}, {"points", points},
+  run.surface_csv = surface.csv;
+  result["solution_surface"] = {{"csv", o.out_dir + "/solution_surface.csv"},
+                                {"points", surface.points},
                                 {"samples_per_axis", s.surface_samples}};
-  if (points == 0)
+  if (surface.points == 0)
     throw std::runtime_error("the fitted surface does not reach " + format_fixed(target, 4) +
                              " GPa anywhere in the design box: no calibration is possible with this design");
-
   if (k == 3) {
-    const Plot p = solution_surface_plot(fit, s, target);
-    write_plot(o.out_dir + "/solution_surface.svg", p);
-    write_plot(o.out_dir + "/solution_surface.png", p);
+    run.surface_plot = solution_surface_plot(fit, s, target);
     result["solution_surface"]["svg"] = o.out_dir + "/solution_surface.svg";
   }
 
@@ -603,14 +726,7 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
   const PickedSolution picked = pick_solution(fit, target, s.pick_rule, paper, s.surface_samples);
   result["picked"] = point_json(picked, s);
   result["pick_rule"] = s.pick_rule;
-  if (s.paper) {
-    nlohmann::json pj;
-    for (int f = 0; f < k; ++f) pj[s.factors[f].column()] = paper(f);
-    pj["predicted_E_GPa"] = fit.predict_actual(paper);
-    pj["paper_simulated_E_GPa"] = s.paper->simulated_E_GPa;
-    result["paper_point"] = pj;
-  }
-
+  if (s.paper) result["paper_point"] = paper_point_json(fit, s, paper);
   result["uncertainty"] = uncertainty(fit, s, picked, paper, target, sd);
 
   const std::optional<ClosedFormRoute> route = closed_form_route(o.model, o.case_path);
@@ -628,13 +744,38 @@ nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c
                              {"description", route->description}}
             : nlohmann::json{{"status", "the " + o.model + " model has no closed-form route"}};
   result["model"] = o.model;
-  result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_json(o.out_dir + "/calibration.json", result);
+  run.text = calibration_text(result, o, s, fit, picked, target, sd, surface.points);
+  return run;
+}
 
-  const std::string text = calibration_text(result, o, s, fit, picked, target, sd, points);
-  write_file_atomic(o.out_dir + "/calibration.txt", text);
-  result["text"] = text;
-  return result;
+}  // namespace
+
+nlohmann::json run_calibrate(const PipelineOptions& o, const CalibrateOptions& c) {
+  if (c.route == "closed-form") return run_calibrate_closed_form(o, c);
+  const CalibrationSettings s = load_settings(o.case_path);
+  const double target = c.target_GPa.value_or(s.target_GPa);
+  const double sd = c.target_sd_GPa.value_or(s.target_sd_GPa);
+  if (!(target > 0)) throw InputError("command line", 0, "--target-GPa", "must be positive");
+  if (!(sd >= 0)) throw InputError("command line", 0, "--sd-GPa", "must be non-negative");
+  const auto t0 = std::chrono::steady_clock::now();
+
+  PipelineOptions bo = o;
+  bo.out_dir = c.bbd_dir.empty() ? o.out_dir + "/bbd" : c.bbd_dir;
+  const BbdResult bbd = bbd_step(bo);
+  if (o.distribution.rank != 0) {
+    return bbd.summary;  // ranks > 0 only help with the BBD sweep
+  }
+  // The fit sees Table 4 as its file holds it (so a rerun from the file fits the same numbers).
+  const DesignTable t = parse_design_table(bbd.table4_csv, bo.out_dir + "/table4.csv");
+  std::vector<CodedFactor> coding;
+  for (const auto& f : s.factors) coding.push_back(f.coding());
+  const ResponseSurfaceFit fit = fit_quadratic(t, s.transform, coding);
+
+  CalibrationRun run = regression_route(o, c, s, fit, bo.out_dir, target, sd);
+  run.result["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_calibration(o.out_dir, run);
+  run.result["text"] = run.text;
+  return run.result;
 }
 
 }  // namespace straw::calibration

@@ -1,7 +1,8 @@
 // The paper's calibration route as commands: the Table 2 sweep and Fig. 5, the Box-Behnken sweep
 // and its analysis (Tables 4 and 5), solving for a target, validation and uncertainty.
-// Each step reads the case file, drives the model through the sweep engine and writes result files
-// (CSV, JSON, SVG) under its output folder; rerunning a step reuses the stored runs.
+// Each step reads the case file, drives the model through the sweep engine (which stores every run
+// under OUT/runs, so rerunning a step reuses them), computes its results without writing, and then
+// hands them to the step's one writer (CSV, JSON, text, SVG/PNG under its output folder).
 #pragma once
 
 #include <nlohmann/json.hpp>
