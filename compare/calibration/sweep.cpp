@@ -74,6 +74,81 @@ class ProgressBar {
   std::mutex mutex_;
 };
 
+/// Replicates: a run with the same parameters as an earlier one is served by that one
+/// (`source[i]`: the run that serves run i).
+struct Replicates {
+  std::vector<int> source;
+  int count = 0;
+};
+Replicates find_replicates(const std::vector<SweepRun>& runs, bool share_identical) {
+  Replicates r;
+  r.source.resize(runs.size());
+  std::map<std::string, int> first_of;
+  std::map<std::string, int> ids;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    check_id(runs[i].id);
+    if (!ids.emplace(runs[i].id, static_cast<int>(i)).second)
+      throw std::invalid_argument("sweep: run id '" + runs[i].id + "' appears twice");
+    const std::string key = runs[i].parameters.dump();
+    auto [it, inserted] = first_of.emplace(key, static_cast<int>(i));
+    r.source[i] = share_identical ? it->second : static_cast<int>(i);
+    if (r.source[i] != static_cast<int>(i)) ++r.count;
+  }
+  return r;
+}
+
+/// What is already done (stored under DIR/runs) and what is still to do.
+struct Finished {
+  std::vector<int> pending;
+  int reused = 0, unique = 0;
+};
+Finished finished_runs(const std::vector<SweepRun>& runs, const std::vector<int>& source, const std::string& dir) {
+  Finished f;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (source[i] != static_cast<int>(i)) continue;
+    ++f.unique;
+    const std::string path = run_file(dir, runs[i].id);
+    if (auto done = load_finished(path)) {
+      if (!done->contains("parameters") || (*done)["parameters"] != runs[i].parameters)
+        throw std::runtime_error(path + ": this finished run has other parameters than the sweep asks for (" +
+                                 (done->contains("parameters") ? (*done)["parameters"].dump() : "none") + " vs " +
+                                 runs[i].parameters.dump() + "); use another --out folder");
+      ++f.reused;
+      continue;
+    }
+    f.pending.push_back(static_cast<int>(i));
+  }
+  return f;
+}
+
+/// Guard rails (cases/src/run_budget.h): the runs still to do, estimated and refused together.
+void check_sweep_budget(const std::vector<SweepRun>& runs, const std::vector<int>& pending, const SweepOptions& o) {
+  RunEstimate total;
+  std::string first;
+  for (int i : pending) {
+    const RunEstimate e = o.estimate(runs[i].parameters);
+    if (first.empty()) first = e.what;
+    total += e;
+  }
+  total.seconds /= std::max(1, o.jobs);
+  total.what = std::to_string(pending.size()) + " " + o.label + " runs over " + std::to_string(o.jobs) +
+               " jobs (the first: " + first + ")";
+  check_run_budget(o.case_path, total, o.force);
+}
+
+/// Every run's result in the order given, read from the store (a replicate from the run that serves it).
+std::vector<nlohmann::json> stored_results(const std::vector<SweepRun>& runs, const std::vector<int>& source,
+                                           const std::string& dir) {
+  std::vector<nlohmann::json> results(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string path = run_file(dir, runs[source[i]].id);
+    auto r = load_finished(path);
+    if (!r) throw std::runtime_error(path + ": missing after the sweep (did another rank fail?)");
+    results[i] = (*r)["result"];
+  }
+  return results;
+}
+
 }  // namespace
 
 SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model, const SweepOptions& o) {
@@ -86,63 +161,26 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
   if (dist.rank == 0) remove_stale_temporaries(runs_dir);
   if (dist.barrier) dist.barrier();
 
-  // Replicates: a run with the same parameters as an earlier one is served by that one.
-  std::vector<int> source(runs.size());
-  std::map<std::string, int> first_of;
-  std::map<std::string, int> ids;
   SweepOutcome out;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    check_id(runs[i].id);
-    if (!ids.emplace(runs[i].id, static_cast<int>(i)).second)
-      throw std::invalid_argument("sweep: run id '" + runs[i].id + "' appears twice");
-    const std::string key = runs[i].parameters.dump();
-    auto [it, inserted] = first_of.emplace(key, static_cast<int>(i));
-    source[i] = o.share_identical ? it->second : static_cast<int>(i);
-    if (source[i] != static_cast<int>(i)) ++out.replicates;
-  }
-
-  // What is already done, and what this rank must do.
-  std::vector<int> pending;
-  int reused = 0, unique = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (source[i] != static_cast<int>(i)) continue;
-    ++unique;
-    const std::string path = run_file(o.dir, runs[i].id);
-    if (auto done = load_finished(path)) {
-      if (!done->contains("parameters") || (*done)["parameters"] != runs[i].parameters)
-        throw std::runtime_error(path + ": this finished run has other parameters than the sweep asks for (" +
-                                 (done->contains("parameters") ? (*done)["parameters"].dump() : "none") + " vs " +
-                                 runs[i].parameters.dump() + "); use another --out folder");
-      ++reused;
-      continue;
-    }
-    pending.push_back(static_cast<int>(i));
-  }
+  const Replicates replicates = find_replicates(runs, o.share_identical);
+  const std::vector<int>& source = replicates.source;
+  out.replicates = replicates.count;
+  const Finished finished = finished_runs(runs, source, o.dir);
+  const int reused = finished.reused;
   out.reused = reused;
   // Every rank must see the same finished set before any rank writes, so that the partition agrees.
   if (dist.barrier) dist.barrier();
   std::vector<int> mine;
-  for (std::size_t k = 0; k < pending.size(); ++k)
-    if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(pending[k]);
+  for (std::size_t k = 0; k < finished.pending.size(); ++k)
+    if (static_cast<int>(k % dist.size) == dist.rank) mine.push_back(finished.pending[k]);
+  if (o.estimate && dist.rank == 0) check_sweep_budget(runs, finished.pending, o);
 
-  if (o.estimate && dist.rank == 0) {  // guard rails (cases/src/run_budget.h): the runs still to do
-    RunEstimate total;
-    std::string first;
-    for (int i : pending) {
-      const RunEstimate e = o.estimate(runs[i].parameters);
-      if (first.empty()) first = e.what;
-      total += e;
-    }
-    total.seconds /= std::max(1, o.jobs);
-    total.what = std::to_string(pending.size()) + " " + o.label + " runs over " + std::to_string(o.jobs) +
-                 " jobs (the first: " + first + ")";
-    check_run_budget(o.case_path, total, o.force);
-  }
-  ProgressBar bar(o.progress && dist.rank == 0, o.label, dist.size == 1 ? unique : static_cast<int>(mine.size()) + reused);
+  ProgressBar bar(o.progress && dist.rank == 0, o.label,
+                  dist.size == 1 ? finished.unique : static_cast<int>(mine.size()) + reused);
   std::atomic<int> done{reused}, executed{0};
   std::string first_error;
   bar.update(done, reused);
-
+  // Each run's record is stored as soon as it finishes: an interrupted sweep resumes from them.
   auto run_one = [&](std::size_t k) {
     const SweepRun& run = runs[mine[k]];
     try {
@@ -171,15 +209,7 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, const RunModel& model,
     throw std::runtime_error(o.label + ": " + first_error + " (" + std::to_string(done.load()) +
                              " runs are stored in " + runs_dir + "; rerunning resumes)");
 
-  if (dist.rank == 0) {
-    out.results.resize(runs.size());
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const std::string path = run_file(o.dir, runs[source[i]].id);
-      auto r = load_finished(path);
-      if (!r) throw std::runtime_error(path + ": missing after the sweep (did another rank fail?)");
-      out.results[i] = (*r)["result"];
-    }
-  }
+  if (dist.rank == 0) out.results = stored_results(runs, source, o.dir);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
