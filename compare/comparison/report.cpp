@@ -158,13 +158,9 @@ std::string study_html(const Study& st) {
   return s.str();
 }
 
-}  // namespace
-
-void write_comparison_report(const std::string& dir) {
-  const std::string cpath = dir + "/comparison.json";
-  const nlohmann::json c = read_json_file(cpath);
+/// The page's head: title and style.
+std::string head_html(const nlohmann::json& c) {
   std::ostringstream h;
-  const bool pass = c.at("pass").get<bool>();
   h << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>straw comparison: "
     << html_escape(c.value("case", "")) << "</title><style>"
     << "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 24px;line-height:1.4}"
@@ -176,8 +172,12 @@ void write_comparison_report(const std::string& dir) {
     << ".plot svg{display:block;width:100%;max-width:1000px;height:auto}.prov{color:#555;font-size:90%}"
     << "</style></head><body>\n";
   h << "<h1>DEM vs FE vs beam theory: " << html_escape(c.value("case", "")) << "</h1>\n";
+  return h.str();
+}
 
-  // Verdict: what is gated (and how it came out), what is only reported.
+/// The verdict: what is gated (and how it came out), what is only reported.
+std::string verdict_html(const nlohmann::json& c) {
+  const bool pass = c.at("pass").get<bool>();
   std::vector<std::string> gated, reported;
   std::size_t failed = 0;
   for (const auto& q : c.at("quantities")) {
@@ -197,6 +197,7 @@ void write_comparison_report(const std::string& dir) {
     for (const auto& x : v) r += (r.empty() ? "" : ", ") + x;
     return r.empty() ? std::string("none") : r;
   };
+  std::ostringstream h;
   h << "<div class='banner " << (pass ? "ok" : "bad") << "'><p><b>"
     << (pass ? "<span class=pass>All " + std::to_string(gated.size()) + " gates pass</span>"
              : "<span class=fail>GATE FAILED: " + std::to_string(failed) + " of " + std::to_string(gated.size()) +
@@ -205,6 +206,12 @@ void write_comparison_report(const std::string& dir) {
   for (const auto& f : c.value("failures", nlohmann::json::array()))
     h << "<p class=fail>" << html_escape(f.get<std::string>()) << "</p>";
   h << "</div>\n";
+  return h.str();
+}
+
+/// Where the result came from: case file, command, commit, date, wall time.
+std::string provenance_html(const nlohmann::json& c) {
+  std::ostringstream h;
   h << "<p class=prov>Case file <code>" << html_escape(c.value("case_file", "")) << "</code>";
   if (c.contains("provenance")) {
     const auto& pv = c.at("provenance");
@@ -214,8 +221,10 @@ void write_comparison_report(const std::string& dir) {
       h << "; wall time " << html_figure(pv.at("wall_s")) << " s";
   }
   h << ".</p>\n";
+  return h.str();
+}
 
-  // Quantities.
+std::string quantities_html(const nlohmann::json& c) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& q : c.at("quantities")) {
     const bool gated = q.at("gated").get<bool>();
@@ -227,92 +236,104 @@ void write_comparison_report(const std::string& dir) {
          gated ? (q.at("pass").get<bool>() ? "<span class=pass>pass</span>" : "<span class=fail>FAIL</span>") : "",
          html_escape(q.value("explanation", ""))});
   }
-  h << "<h2>Quantities</h2>\n"
-    << table_html({"quantity", "DEM", "FE", "beam", "reference", "gap", "tolerance", "gate", "why"},
-                  rows);
+  return "<h2>Quantities</h2>\n" +
+         table_html({"quantity", "DEM", "FE", "beam", "reference", "gap", "tolerance", "gate", "why"}, rows);
+}
 
-  // Compliance budget.
-  if (c.contains("budgets")) {
-    std::vector<std::vector<std::string>> b;
-    for (const auto& m : c.at("budgets")) {
-      auto pct = [&](const char* k) { return html_figure(100 * m.at(k).get<double>(), 3) + " %"; };
-      b.push_back({html_escape(m.at("model")), html_figure(m.at("bending_mm_per_N")), pct("share_bending"),
-                   html_figure(m.at("shear_mm_per_N")), pct("share_shear"), html_figure(m.at("discreteness_mm_per_N")),
-                   html_figure(m.at("unexplained_mm_per_N")), html_figure(m.at("local_contact_mm_per_N")),
-                   pct("share_local_contact"), html_figure(m.at("rig_mm_per_N")),
-                   html_figure(m.at("centreline_mm_per_N")), html_figure(m.at("indenter_mm_per_N"))});
-    }
-    h << "<h2>Compliance budget (mm/N; share of the indenter-measured total)</h2>\n"
-      << table_html({"model", "bending", "%", "shear", "%", "discreteness", "unexplained", "local contact", "%",
-                     "rig", "centreline total", "indenter total"},
+std::string compliance_budget_html(const nlohmann::json& c) {
+  if (!c.contains("budgets")) return "";
+  std::vector<std::vector<std::string>> b;
+  for (const auto& m : c.at("budgets")) {
+    auto pct = [&](const char* k) { return html_figure(100 * m.at(k).get<double>(), 3) + " %"; };
+    b.push_back({html_escape(m.at("model")), html_figure(m.at("bending_mm_per_N")), pct("share_bending"),
+                 html_figure(m.at("shear_mm_per_N")), pct("share_shear"), html_figure(m.at("discreteness_mm_per_N")),
+                 html_figure(m.at("unexplained_mm_per_N")), html_figure(m.at("local_contact_mm_per_N")),
+                 pct("share_local_contact"), html_figure(m.at("rig_mm_per_N")),
+                 html_figure(m.at("centreline_mm_per_N")), html_figure(m.at("indenter_mm_per_N"))});
+  }
+  return "<h2>Compliance budget (mm/N; share of the indenter-measured total)</h2>\n" +
+         table_html({"model", "bending", "%", "shear", "%", "discreteness", "unexplained", "local contact", "%", "rig",
+                     "centreline total", "indenter total"},
                     b);
-  }
+}
 
-  // Force-deflection overlay from the DEM curve and the FE / beam slopes.
+/// Force-deflection overlay from the DEM curve (DIR/dem/force_displacement.csv) and the FE / beam slopes.
+std::string force_deflection_html(const std::string& dir, const nlohmann::json& c) {
   const std::string curve = dir + "/dem/force_displacement.csv";
-  if (fs::exists(curve)) {
-    const CsvTable t = read_csv(curve);
-    const auto ci = column_index(t, "indenter_displacement_mm", curve);
-    const auto cc = column_index(t, "centreline_deflection_mm", curve);
-    const auto cf = column_index(t, "force_N", curve);
-    Plot p;
-    p.title = "force-deflection";
-    p.x_label = "deflection (mm)";
-    p.y_label = "force (N)";
-    // DEM curves solid, each reference line its own colour and dash; the evaluation point and
-    // the fit window (0 to it) marked; the legend outside the data.
-    PlotSeries dem_c{"DEM centreline", {}, {}, "lines", {}, "#1f77b4", 0},
-        dem_i{"DEM indenter", {}, {}, "lines", {}, "#ff7f0e", 0};
-    double xmax = 0;
-    for (const auto& r : t.rows) {
-      dem_c.x.push_back(r[cc]);
-      dem_c.y.push_back(r[cf]);
-      dem_i.x.push_back(r[ci]);
-      dem_i.y.push_back(r[cf]);
-      xmax = std::max(xmax, std::max(r[cc], r[ci]));
-    }
-    p.series = {dem_c, dem_i};
-    struct Ref {
-      const char* key;
-      const char* label;
-      const char* colour;
-      int dash;
-    };
-    for (const Ref& ref : {Ref{"fem_slope_load_N_per_mm", "FE load point", "#2ca02c", 2},
-                           Ref{"fem_slope_beam_N_per_mm", "FE section average", "#d62728", 3},
-                           Ref{"beam_slope_timoshenko_N_per_mm", "Timoshenko", "#9467bd", 4},
-                           Ref{"beam_slope_euler_bernoulli_N_per_mm", "Euler-Bernoulli", "#444444", 5}}) {
-      if (c.contains(ref.key) && c.at(ref.key).is_number())
-        p.series.push_back({ref.label, {0, xmax}, {0, xmax * c.at(ref.key).get<double>()}, "lines", {}, ref.colour, ref.dash});
-    }
-    if (c.contains("evaluation_deflection_mm") && c.at("evaluation_deflection_mm").is_number()) {
-      const double d = c.at("evaluation_deflection_mm").get<double>();
-      p.markers.push_back({0, d, true, "fit window"});
-      p.markers.push_back({d, d, false, "evaluation " + html_figure(d) + " mm"});
-    }
-    p.key_outside = true;
-    p.width_px = 900;
-    h << "<h2>Force-deflection</h2>\n<div class=plot>" << render_svg(p) << "</div>\n";
+  if (!fs::exists(curve)) return "";
+  const CsvTable t = read_csv(curve);
+  const auto ci = column_index(t, "indenter_displacement_mm", curve);
+  const auto cc = column_index(t, "centreline_deflection_mm", curve);
+  const auto cf = column_index(t, "force_N", curve);
+  Plot p;
+  p.title = "force-deflection";
+  p.x_label = "deflection (mm)";
+  p.y_label = "force (N)";
+  // DEM curves solid, each reference line its own colour and dash; the evaluation point and
+  // the fit window (0 to it) marked; the legend outside the data.
+  PlotSeries dem_c{"DEM centreline", {}, {}, "lines", {}, "#1f77b4", 0},
+      dem_i{"DEM indenter", {}, {}, "lines", {}, "#ff7f0e", 0};
+  double xmax = 0;
+  for (const auto& r : t.rows) {
+    dem_c.x.push_back(r[cc]);
+    dem_c.y.push_back(r[cf]);
+    dem_i.x.push_back(r[ci]);
+    dem_i.y.push_back(r[cf]);
+    xmax = std::max(xmax, std::max(r[cc], r[ci]));
   }
+  p.series = {dem_c, dem_i};
+  struct Ref {
+    const char* key;
+    const char* label;
+    const char* colour;
+    int dash;
+  };
+  for (const Ref& ref : {Ref{"fem_slope_load_N_per_mm", "FE load point", "#2ca02c", 2},
+                         Ref{"fem_slope_beam_N_per_mm", "FE section average", "#d62728", 3},
+                         Ref{"beam_slope_timoshenko_N_per_mm", "Timoshenko", "#9467bd", 4},
+                         Ref{"beam_slope_euler_bernoulli_N_per_mm", "Euler-Bernoulli", "#444444", 5}}) {
+    if (c.contains(ref.key) && c.at(ref.key).is_number())
+      p.series.push_back(
+          {ref.label, {0, xmax}, {0, xmax * c.at(ref.key).get<double>()}, "lines", {}, ref.colour, ref.dash});
+  }
+  if (c.contains("evaluation_deflection_mm") && c.at("evaluation_deflection_mm").is_number()) {
+    const double d = c.at("evaluation_deflection_mm").get<double>();
+    p.markers.push_back({0, d, true, "fit window"});
+    p.markers.push_back({d, d, false, "evaluation " + html_figure(d) + " mm"});
+  }
+  p.key_outside = true;
+  p.width_px = 900;
+  return "<h2>Force-deflection</h2>\n<div class=plot>" + render_svg(p) + "</div>\n";
+}
 
-  // Studies.
+/// The studies, DIR/studies/*.json in name order.
+std::string studies_html(const std::string& dir) {
   const std::string sdir = dir + "/studies";
-  if (fs::exists(sdir)) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(sdir))
-      if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    if (!files.empty()) h << "<h2>Studies</h2>\n";
-    for (const auto& f : files) h << study_html(Study::from_json(read_json_file(f.string())));
-  }
+  if (!fs::exists(sdir)) return "";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(sdir))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::string h = files.empty() ? "" : "<h2>Studies</h2>\n";
+  for (const auto& f : files) h += study_html(Study::from_json(read_json_file(f.string())));
+  return h;
+}
 
-  if (c.contains("notes")) {
-    h << "<h2>Why the models differ</h2>\n<ul>\n";
-    for (const auto& n : c.at("notes")) h << "<li>" << html_escape(n.get<std::string>()) << "</li>\n";
-    h << "</ul>\n";
-  }
-  h << "</body></html>\n";
-  write_file_atomic(dir + "/report.html", h.str());
+std::string notes_html(const nlohmann::json& c) {
+  if (!c.contains("notes")) return "";
+  std::string h = "<h2>Why the models differ</h2>\n<ul>\n";
+  for (const auto& n : c.at("notes")) h += "<li>" + html_escape(n.get<std::string>()) + "</li>\n";
+  return h + "</ul>\n";
+}
+
+}  // namespace
+
+void write_comparison_report(const std::string& dir) {
+  const nlohmann::json c = read_json_file(dir + "/comparison.json");
+  const std::string page = head_html(c) + verdict_html(c) + provenance_html(c) + quantities_html(c) +
+                           compliance_budget_html(c) + force_deflection_html(dir, c) + studies_html(dir) +
+                           notes_html(c) + "</body></html>\n";
+  write_file_atomic(dir + "/report.html", page);
 }
 
 }  // namespace straw::comparison

@@ -91,7 +91,7 @@ std::string percent(double v) {
   return s.str();
 }
 
-/// One side-by-side run: DEM, FE and beam of one case, written under `dir`.
+/// One side-by-side run: DEM, FE and beam of one case.
 struct SideBySide {
   dem::DemBendingResult dem;
   fem::TubeResult fem;
@@ -99,11 +99,12 @@ struct SideBySide {
   std::vector<ComplianceBudget> budgets;
 };
 
-SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
-                            const std::string& dir, bool progress, int threads, bool run_fem = true) {
+/// `dem_dir` is where the DEM's rig writes its own result files (dem/rig), empty for none.
+SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& tc, const std::string& dem_dir,
+                            bool progress, int threads, bool run_fem = true) {
   SideBySide r;
   dem::RunOptions dopt;
-  dopt.output_dir = dir.empty() ? "" : dir + "/dem";
+  dopt.output_dir = dem_dir;
   dopt.progress = progress;
   dopt.threads = threads;
   r.dem = dem::run_dem_bending_test(dc, dopt);
@@ -112,10 +113,6 @@ SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& 
     Progress stage("FE tube (deal.II)", progress);
     r.fem = fem::run_tube_bending(tc, fopt);
     stage.done();
-    if (!dir.empty()) {
-      make_directories(dir + "/fem");
-      write_json(dir + "/fem/summary.json", r.fem.to_json());
-    }
   }
   r.beam = beam_values(tc);
 
@@ -261,46 +258,58 @@ RunEstimate estimate_comparison_of(const std::string& case_path, bool studies) {
 
 void validate_compare_section(const Table& root) { read_compare_settings(root); }
 
-ComparisonOutcome run_comparison(const std::string& case_path, const CompareOptions& opt) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const ComparisonCase loaded = load_comparison_case(case_path);
-  const std::shared_ptr<CaseFile>& file = loaded.file;
-  const Table root = file->root();
+namespace {
+
+/// Everything one comparison computed, before anything is written (write_comparison writes it).
+struct ComparisonRun {
+  ComparisonOutcome outcome;
+  fem::TubeResult fem;         // DIR/fem/summary.json
+  std::vector<Study> studies;  // DIR/studies/NAME.json
+  nlohmann::json summary;      // DIR/comparison.json
+};
+
+/// The studies [compare] lists (span, convergence), their tables and their gated quantities.
+struct StudiesRun {
+  std::vector<Study> studies;
+  std::vector<Quantity> quantities;
+  std::string span_note;
+};
+
+StudiesRun run_studies(const ComparisonCase& loaded, const SideBySide& r, const CompareOptions& opt) {
   const dem::DemBendingCase& dc = loaded.dc;
   const fem::TubeCase& tc = loaded.tc;
   const CompareSettings& cs = loaded.cs;
-  check_run_budget(case_path, estimate_comparison(dc, tc, cs, opt.studies), opt.force);  // guard rails
-
-  make_directories(opt.out_dir);
-  const SideBySide r = run_side_by_side(dc, tc, opt.out_dir, opt.progress, opt.threads);
-
-  ComparisonOutcome out;
-  out.quantities = side_by_side_quantities(r, tc, cs);
-
-  std::string span_note;
+  StudiesRun out;
   if (opt.studies && !cs.span_ratios.empty()) {
     Progress stage("span study", opt.progress, std::to_string(cs.span_ratios.size()) + " spans");
     SpanStudy span = run_span_study(dc, tc, cs.span_ratios, cs.study_fem,
                                     cs.gates.tolerance_for("span_E_eq6_centreline_GPa"), opt.progress);
-    write_study(opt.out_dir, span.table);
+    out.studies.push_back(span.table);
     for (auto& sq : span.quantities) out.quantities.push_back(std::move(sq));
-    span_note = span.note;
+    out.span_note = span.note;
   }
   if (opt.studies && cs.convergence.any()) {
     Progress stage("convergence studies", opt.progress);
     BondRemap remap;
     if (cs.bonds == "mapped") remap = [&tc](dem::DemBendingCase& c) { map_bonds_from_material(c, tc); };
     const std::vector<Study> studies =
-        run_convergence_studies(dc, tc, cs.convergence, remap, root.table("compare"), opt.progress);
-    for (const Study& st : studies) write_study(opt.out_dir, st);
+        run_convergence_studies(dc, tc, cs.convergence, remap, loaded.file->root().table("compare"), opt.progress);
+    out.studies.insert(out.studies.end(), studies.begin(), studies.end());
     for (Quantity& cq : convergence_quantities(studies, 1e-9 * r.fem.E_eq6_beam_Pa, cs.gates))
       out.quantities.push_back(std::move(cq));
   }
+  return out;
+}
 
-  nlohmann::json j = out.to_json();
-  j["case"] = file->root().has("case") ? root.table("case").string_or("name", case_path) : case_path;
+/// comparison.json: the outcome, the case, the budgets, the models' slopes and results, the notes.
+nlohmann::json comparison_summary(const std::string& case_path, const ComparisonCase& loaded,
+                                  const ComparisonOutcome& outcome, const SideBySide& r, const std::string& span_note) {
+  const Table root = loaded.file->root();
+  const dem::DemBendingCase& dc = loaded.dc;
+  nlohmann::json j = outcome.to_json();
+  j["case"] = root.has("case") ? root.table("case").string_or("name", case_path) : case_path;
   j["case_file"] = case_path;
-  j["bonds"] = cs.bonds;
+  j["bonds"] = loaded.cs.bonds;
   j["bond_parameters"] = {{"disk_radius_mm", 1e3 * dc.bond.disk_radius_m},
                           {"k_nb_N_per_m3", dc.bond.normal_stiffness_per_area_N_per_m3},
                           {"k_tb_N_per_m3", dc.bond.shear_stiffness_per_area_N_per_m3}};
@@ -311,7 +320,7 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   j["fem_slope_beam_N_per_mm"] = 1e-3 * r.fem.slope_beam_N_per_m;
   j["beam_slope_timoshenko_N_per_mm"] = 1e-3 * r.beam.slope_timoshenko_N_per_m;
   j["beam_slope_euler_bernoulli_N_per_mm"] = 1e-3 * r.beam.slope_euler_bernoulli_N_per_m;
-  nlohmann::json notes = explanations(r, tc);
+  nlohmann::json notes = explanations(r, loaded.tc);
   if (!span_note.empty()) notes.push_back(span_note);
   j["notes"] = notes;
   j["dem"] = r.dem.to_json();
@@ -319,10 +328,45 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   // For the report: the evaluation point (the fit window is 0 to it) and where the run came from.
   j["evaluation_deflection_mm"] = 1e3 * dc.evaluation.deflection_m;
   j["provenance"] = provenance();
-  j["provenance"]["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  write_json(opt.out_dir + "/comparison.json", j);
-  write_comparison_report(opt.out_dir);
-  return out;
+  return j;
+}
+
+/// The comparison's runs; the only files written are the DEM rig's own (`dem_dir`, dem/rig).
+ComparisonRun compute_comparison(const std::string& case_path, const ComparisonCase& loaded, const CompareOptions& opt,
+                                 const std::string& dem_dir) {
+  const auto t_start = std::chrono::steady_clock::now();
+  ComparisonRun run;
+  const SideBySide r = run_side_by_side(loaded.dc, loaded.tc, dem_dir, opt.progress, opt.threads);
+  run.fem = r.fem;
+  run.outcome.quantities = side_by_side_quantities(r, loaded.tc, loaded.cs);
+  StudiesRun studies = run_studies(loaded, r, opt);
+  run.studies = std::move(studies.studies);
+  for (Quantity& q : studies.quantities) run.outcome.quantities.push_back(std::move(q));
+  run.summary = comparison_summary(case_path, loaded, run.outcome, r, studies.span_note);
+  run.summary["provenance"]["wall_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return run;
+}
+
+/// The one writer of a comparison's results.
+void write_comparison(const std::string& dir, const ComparisonRun& run) {
+  make_directories(dir + "/fem");
+  write_json(dir + "/fem/summary.json", run.fem.to_json());
+  for (const Study& st : run.studies) write_study(dir, st);
+  write_json(dir + "/comparison.json", run.summary);
+}
+
+}  // namespace
+
+ComparisonOutcome run_comparison(const std::string& case_path, const CompareOptions& opt) {
+  const ComparisonCase loaded = load_comparison_case(case_path);
+  check_run_budget(case_path, estimate_comparison(loaded.dc, loaded.tc, loaded.cs, opt.studies),
+                   opt.force);  // guard rails
+  make_directories(opt.out_dir);
+  const ComparisonRun run = compute_comparison(case_path, loaded, opt, opt.out_dir + "/dem");
+  write_comparison(opt.out_dir, run);
+  write_comparison_report(opt.out_dir);  // from the files just written, as `straw report DIR`
+  return run.outcome;
 }
 
 }  // namespace straw::comparison
