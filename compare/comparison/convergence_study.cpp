@@ -131,94 +131,105 @@ RunEstimate estimate_convergence_studies(const dem::DemBendingCase& dc, const fe
   return total;
 }
 
+namespace {
+
+const std::string dem_what = "DEM Eq. 6 modulus on the centreline and on the indenter. ";
+const std::string fem_what = "FE Eq. 6 modulus on the section-averaged midspan deflection and on the load patch. ";
+
+/// The straw cut into units of 2h, h and h/2, the bonds remapped to the same beam each time.
+Study unit_height_study(const dem::DemBendingCase& dc, const BondRemap& remap, const Table& compare, bool progress) {
+  if (!remap) throw std::logic_error("dem_unit_height without a bond remap (checked when [compare] is read)");
+  const double h0 = dem::unit_height_m(dc);
+  std::vector<Member> m;
+  for (double f : unit_height_factors) {
+    dem::DemBendingCase c;
+    try {
+      c = dem::with_unit_height(dc, f * h0);
+    } catch (const std::invalid_argument& e) {
+      compare.fail("convergence", std::string("dem_unit_height: ") + e.what());
+    }
+    remap(c);
+    m.push_back(dem_member(1e3 * f * h0, f * h0, run_dem(c, "unit height (mm)", 1e3 * f * h0, progress)));
+  }
+  return sequence_study("convergence_dem_unit_height", "DEM resolution: unit height",
+                        dem_what +
+                            "The straw is cut into units of 2h, h and h/2 with bonds remapped to the same beam; "
+                            "the rigid-unit chain converges to the beam at second order (discrete chain).",
+                        "unit_height_mm", "steps", false, m, 1, "centreline");
+}
+
+Study spheres_per_ring_study(const dem::DemBendingCase& dc, const BondRemap& remap, bool progress) {
+  const int n0 = dem::spheres_per_ring(dc);
+  std::vector<Member> m;
+  for (int n : {n0 / 2, n0, 2 * n0}) {
+    dem::DemBendingCase c = dem::with_spheres_per_ring(dc, n);
+    if (remap) remap(c);
+    m.push_back(dem_member(n, 1.0 / n, run_dem(c, "spheres per ring", n, progress)));
+  }
+  return sequence_study("convergence_dem_spheres_per_ring", "DEM resolution: spheres per ring",
+                        dem_what + "h = 1 / spheres per ring.", "spheres_per_ring", "steps", false, m, 1, "centreline");
+}
+
+/// Time step and loading speed: the case's setting, a half and a quarter of it; the setting is h.
+/// Both are settings of the explicit route: these studies always run it, whatever route the case's
+/// other DEM runs take.
+template <class Variant>
+std::vector<Member> explicit_members(const dem::DemBendingCase& dc, Variant variant, const char* what,
+                                     double dem::DemBendingResult::*setting, double unit, bool progress) {
+  std::vector<Member> m;
+  for (double f : time_factors) {
+    const auto r = run_dem(variant(dem::with_method(dc, "explicit"), f), what, f, progress);
+    m.push_back(dem_member(unit * (r.*setting), r.*setting, r));
+  }
+  return m;
+}
+
+/// The FE sequence (h or p): the case's own setting is the member whose refinement (h) or degree (p)
+/// it has.
+Study fem_sequence_study(const fem::TubeCase& tc, bool h_kind, bool progress) {
+  if (progress) std::fprintf(stderr, "convergence: FE %s-sequence\n", h_kind ? "h" : "p");
+  const fem::TubeSequence seq =
+      h_kind ? fem::run_h_sequence(tc, tc.fem.h_refinements) : fem::run_p_sequence(tc, tc.fem.p_degrees);
+  std::vector<Member> m;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < seq.runs.size(); ++i) {
+    const fem::TubeResult& r = seq.runs[i];
+    const unsigned level = h_kind ? r.refinement : r.degree;
+    m.push_back(fem_member(level, seq.h[i], r));
+    if (level == (h_kind ? tc.fem.refinement : tc.fem.degree)) at = i;
+  }
+  return h_kind ? sequence_study("convergence_fem_h", "FE h-refinement",
+                                 fem_what + "Global refinements of the case's mesh ([fem.convergence] h_refinements).",
+                                 "refinement", "dofs", false, m, at, "section")
+                : sequence_study("convergence_fem_p", "FE p-refinement",
+                                 fem_what + "Element degrees ([fem.convergence] p_degrees); h = unknowns^(-1/3).",
+                                 "degree", "dofs", false, m, at, "section");
+}
+
+}  // namespace
+
 std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const fem::TubeCase& tc,
                                            const ConvergenceChoice& choice, const BondRemap& remap,
                                            const Table& compare, bool progress) {
   std::vector<Study> out;
-  const std::string dem_what = "DEM Eq. 6 modulus on the centreline and on the indenter. ";
-  if (choice.dem_unit_height) {
-    if (!remap) throw std::logic_error("dem_unit_height without a bond remap (checked when [compare] is read)");
-    const double h0 = dem::unit_height_m(dc);
-    std::vector<Member> m;
-    for (double f : unit_height_factors) {
-      dem::DemBendingCase c;
-      try {
-        c = dem::with_unit_height(dc, f * h0);
-      } catch (const std::invalid_argument& e) {
-        compare.fail("convergence", std::string("dem_unit_height: ") + e.what());
-      }
-      remap(c);
-      m.push_back(dem_member(1e3 * f * h0, f * h0, run_dem(c, "unit height (mm)", 1e3 * f * h0, progress)));
-    }
-    out.push_back(sequence_study(
-        "convergence_dem_unit_height", "DEM resolution: unit height",
-        dem_what + "The straw is cut into units of 2h, h and h/2 with bonds remapped to the same beam; "
-                   "the rigid-unit chain converges to the beam at second order (discrete chain).",
-        "unit_height_mm", "steps", false, m, 1, "centreline"));
-  }
-  if (choice.dem_spheres_per_ring) {
-    const int n0 = dem::spheres_per_ring(dc);
-    std::vector<Member> m;
-    for (int n : {n0 / 2, n0, 2 * n0}) {
-      dem::DemBendingCase c = dem::with_spheres_per_ring(dc, n);
-      if (remap) remap(c);
-      m.push_back(dem_member(n, 1.0 / n, run_dem(c, "spheres per ring", n, progress)));
-    }
-    out.push_back(sequence_study("convergence_dem_spheres_per_ring", "DEM resolution: spheres per ring",
-                                 dem_what + "h = 1 / spheres per ring.", "spheres_per_ring", "steps",
-                                 false, m, 1, "centreline"));
-  }
-  // Time step and loading speed: the case's setting, a half and a quarter of it; the setting is h.
-  auto scaled = [&](auto variant, const char* what, double dem::DemBendingResult::*setting, double unit) {
-    std::vector<Member> m;
-    for (double f : time_factors) {
-      const auto r = run_dem(variant(dc, f), what, f, progress);
-      m.push_back(dem_member(unit * (r.*setting), r.*setting, r));
-    }
-    return m;
-  };
-  // The time step and the loading speed are settings of the explicit route: these two studies
-  // always run it, whatever route the case's other DEM runs take.
-  const auto in_time = [](auto variant) {
-    return [variant](const dem::DemBendingCase& c, double f) { return variant(dem::with_method(c, "explicit"), f); };
-  };
+  if (choice.dem_unit_height) out.push_back(unit_height_study(dc, remap, compare, progress));
+  if (choice.dem_spheres_per_ring) out.push_back(spheres_per_ring_study(dc, remap, progress));
   if (choice.dem_time_step)
-    out.push_back(sequence_study("convergence_dem_time_step", "DEM time step (explicit route)",
-                                 dem_what + "The case's time step, a half and a quarter of it.", "dt_ns",
-                                 "steps", true,
-                                 scaled(in_time(dem::with_time_step_scale), "time step x", &dem::DemBendingResult::dt_s, 1e9),
-                                 0, "centreline"));
+    out.push_back(sequence_study(
+        "convergence_dem_time_step", "DEM time step (explicit route)",
+        dem_what + "The case's time step, a half and a quarter of it.", "dt_ns", "steps", true,
+        explicit_members(dc, dem::with_time_step_scale, "time step x", &dem::DemBendingResult::dt_s, 1e9, progress), 0,
+        "centreline"));
   if (choice.dem_loading_rate)
     out.push_back(sequence_study("convergence_dem_loading_rate", "DEM loading rate (explicit route)",
                                  dem_what + "The case's loading speed, a half and a quarter of it: "
                                             "the quasi-static limit is the extrapolated value.",
                                  "speed_mm_per_s", "steps", true,
-                                 scaled(in_time(dem::with_speed_scale), "loading speed x",
-                                        &dem::DemBendingResult::loading_speed_m_per_s, 1e3),
+                                 explicit_members(dc, dem::with_speed_scale, "loading speed x",
+                                                  &dem::DemBendingResult::loading_speed_m_per_s, 1e3, progress),
                                  0, "centreline"));
-  const std::string fem_what = "FE Eq. 6 modulus on the section-averaged midspan deflection and on the load patch. ";
-  // The FE sequences: the case's own setting is the member whose refinement (h) or degree (p) it has.
-  auto fem_study = [&](bool h_kind) {
-    if (progress) std::fprintf(stderr, "convergence: FE %s-sequence\n", h_kind ? "h" : "p");
-    const fem::TubeSequence seq = h_kind ? fem::run_h_sequence(tc, tc.fem.h_refinements)
-                                         : fem::run_p_sequence(tc, tc.fem.p_degrees);
-    std::vector<Member> m;
-    std::size_t at = 0;
-    for (std::size_t i = 0; i < seq.runs.size(); ++i) {
-      const fem::TubeResult& r = seq.runs[i];
-      const unsigned level = h_kind ? r.refinement : r.degree;
-      m.push_back(fem_member(level, seq.h[i], r));
-      if (level == (h_kind ? tc.fem.refinement : tc.fem.degree)) at = i;
-    }
-    out.push_back(h_kind ? sequence_study("convergence_fem_h", "FE h-refinement",
-                                          fem_what + "Global refinements of the case's mesh ([fem.convergence] h_refinements).",
-                                          "refinement", "dofs", false, m, at, "section")
-                         : sequence_study("convergence_fem_p", "FE p-refinement",
-                                          fem_what + "Element degrees ([fem.convergence] p_degrees); h = unknowns^(-1/3).",
-                                          "degree", "dofs", false, m, at, "section"));
-  };
-  if (choice.fem_h) fem_study(true);
-  if (choice.fem_p) fem_study(false);
+  if (choice.fem_h) out.push_back(fem_sequence_study(tc, true, progress));
+  if (choice.fem_p) out.push_back(fem_sequence_study(tc, false, progress));
   return out;
 }
 

@@ -44,11 +44,11 @@ RunEstimate estimate_span_study(const dem::DemBendingCase& dc0, const fem::TubeC
   return total;
 }
 
-SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc0,
-                         const std::vector<double>& ratios, bool run_fem, double tolerance,
-                         bool progress) {
-  SpanStudy out;
-  Study& s = out.table;
+namespace {
+
+/// The study's table without its rows: what it shows and how it is plotted.
+Study span_table() {
+  Study s;
   s.name = "span";
   s.title = "Agreement over span (Eq. 6 on the centreline / section-averaged deflection)";
   s.description =
@@ -64,7 +64,53 @@ SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc
   s.y_columns = {3, 4, 5, 6};
   s.x_label = "span / outer diameter";
   s.y_label = "Eq. 6 modulus (GPa)";
+  return s;
+}
 
+/// One span's gated quantity, named by its L/D.
+Quantity span_quantity(double L_over_D, int units, double E_dem, double E_fem, double E_timo, double E_chain,
+                       double bending, double timoshenko, bool run_fem, double tolerance) {
+  char name[64];
+  std::snprintf(name, sizeof name, "span_LD_%.1f_E_eq6_centreline_GPa", L_over_D);
+  Quantity q;
+  q.name = name;
+  q.dem = 1e-9 * E_dem;
+  q.fem = 1e-9 * E_fem;
+  q.beam = 1e-9 * E_timo;
+  q.reference = run_fem ? "fem" : "beam";
+  q.tolerance = tolerance;
+  char why[200];
+  std::snprintf(why, sizeof why,
+                "span study: %d units; discrete chain predicts %.4f GPa; shear is %.1f %% of the "
+                "Timoshenko compliance",
+                units, 1e-9 * E_chain, 100 * (timoshenko - bending) / timoshenko);
+  q.explanation = why;
+  return q;
+}
+
+/// The widest DEM-FE gap, split: FE vs Timoshenko (the FE's own shear and local compliance),
+/// discrete chain vs Timoshenko (rigid units), DEM vs discrete chain (contacts, dynamics).
+std::string widest_gap_note(const Study& s) {
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i < s.rows.size(); ++i)
+    if (std::abs(s.rows[i][7]) > std::abs(s.rows[worst][7])) worst = i;
+  const auto& w = s.rows[worst];
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "Span study: the DEM and FE part most at L/D = %.1f (%+.2f %%): the FE is %+.2f %% off "
+                "Timoshenko, the discrete chain of %d rigid units %+.2f %% off Timoshenko, and the DEM run "
+                "%+.2f %% off the discrete chain (contacts at nose and supports, residual dynamics).",
+                w[0], 100 * w[7], 100 * w[8], static_cast<int>(w[2]), 100 * (w[6] / w[5] - 1), 100 * (w[3] / w[6] - 1));
+  return text;
+}
+
+}  // namespace
+
+SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc0, const std::vector<double>& ratios,
+                         bool run_fem, double tolerance, bool progress) {
+  SpanStudy out;
+  Study& s = out.table;
+  s = span_table();
   const double D = tc0.specimen.outer_diameter_m;
   const double I = annulus_second_moment(D, tc0.specimen.wall_thickness_m);
   const beam::TubeSection section{D, tc0.specimen.wall_thickness_m};
@@ -96,40 +142,10 @@ SpanStudy run_span_study(const dem::DemBendingCase& dc0, const fem::TubeCase& tc
     s.rows.push_back({L / D, 1e3 * L, static_cast<double>(units), 1e-9 * E_dem, 1e-9 * E_fem,
                       1e-9 * E_timo, 1e-9 * E_chain, run_fem ? E_dem / E_fem - 1 : not_available,
                       fem_vs_timo, (timoshenko - bending) / timoshenko});
-
-    char name[64];
-    std::snprintf(name, sizeof name, "span_LD_%.1f_E_eq6_centreline_GPa", L / D);
-    Quantity q;
-    q.name = name;
-    q.dem = 1e-9 * E_dem;
-    q.fem = 1e-9 * E_fem;
-    q.beam = 1e-9 * E_timo;
-    q.reference = run_fem ? "fem" : "beam";
-    q.tolerance = tolerance;
-    char why[200];
-    std::snprintf(why, sizeof why,
-                  "span study: %d units; discrete chain predicts %.4f GPa; shear is %.1f %% of the "
-                  "Timoshenko compliance",
-                  units, 1e-9 * E_chain, 100 * (timoshenko - bending) / timoshenko);
-    q.explanation = why;
-    out.quantities.push_back(q);
+    out.quantities.push_back(
+        span_quantity(L / D, units, E_dem, E_fem, E_timo, E_chain, bending, timoshenko, run_fem, tolerance));
   }
-  // The widest DEM-FE gap, split: FE vs Timoshenko (the FE's own shear and local compliance),
-  // discrete chain vs Timoshenko (rigid units), DEM vs discrete chain (contacts, dynamics).
-  std::size_t worst = 0;
-  for (std::size_t i = 0; i < s.rows.size(); ++i)
-    if (std::abs(s.rows[i][7]) > std::abs(s.rows[worst][7])) worst = i;
-  if (!s.rows.empty() && run_fem) {
-    const auto& w = s.rows[worst];
-    char text[400];
-    std::snprintf(text, sizeof text,
-                  "Span study: the DEM and FE part most at L/D = %.1f (%+.2f %%): the FE is %+.2f %% off "
-                  "Timoshenko, the discrete chain of %d rigid units %+.2f %% off Timoshenko, and the DEM run "
-                  "%+.2f %% off the discrete chain (contacts at nose and supports, residual dynamics).",
-                  w[0], 100 * w[7], 100 * w[8], static_cast<int>(w[2]), 100 * (w[6] / w[5] - 1),
-                  100 * (w[3] / w[6] - 1));
-    out.note = text;
-  }
+  if (!s.rows.empty() && run_fem) out.note = widest_gap_note(s);
   return out;
 }
 
