@@ -270,7 +270,69 @@ std::string next_to(const std::string& case_path, const std::string& file) {
 
 }  // namespace
 
-nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
+namespace {
+
+/// Guard rails (cases/src/run_budget.h): the sum of the runs, over the jobs; returns the estimate.
+RunEstimate check_paper_tables_budget(const std::vector<dem::DemBendingCase>& cases,
+                                      const std::vector<PaperPoint>& points, const PaperTablesOptions& o) {
+  RunEstimate total;
+  std::string first;
+  for (std::size_t k = 0; k < cases.size() * points.size(); ++k) {
+    const RunEstimate e = dem::estimate_dem_run(with_point(cases[k / points.size()], points[k % points.size()]));
+    if (first.empty()) first = e.what;
+    total += e;
+  }
+  total.seconds /= std::max(1, o.jobs);
+  total.what = std::to_string(cases.size() * points.size()) + " paper-tables runs over " +
+               std::to_string(std::max(1, o.jobs)) + " jobs (the first: " + first + ")";
+  total.time_key = "--only (fewer interpretations) or --jobs";
+  check_run_budget(o.case_path, total, o.force);
+  return total;
+}
+
+/// Every (interpretation, point) is an independent DEM run (cases/src/parallel_for.h): results are
+/// stored by index (interpretation-major), so they do not depend on the number of threads.
+std::vector<nlohmann::json> run_points(const std::vector<dem::DemBendingCase>& cases,
+                                       const std::vector<PaperPoint>& points, const PaperTablesOptions& o) {
+  const std::size_t n_points = points.size(), n_jobs = cases.size() * n_points;
+  std::vector<nlohmann::json> out(n_jobs);
+  std::atomic<std::size_t> done{0};
+  std::mutex io;
+  Progress progress("paper-tables", o.progress,
+                    std::to_string(cases.size()) + " interpretations x " + std::to_string(n_points) + " points");
+  parallel_for(n_jobs, o.jobs, [&](std::size_t k) {
+    out[k] = run_point(cases[k / n_points], points[k % n_points]);
+    const std::size_t d = ++done;
+    std::lock_guard<std::mutex> lock(io);
+    progress.update(static_cast<double>(d) / n_jobs, std::to_string(d) + " / " + std::to_string(n_jobs) + " runs");
+  });
+  progress.done(std::to_string(n_jobs) + " runs");
+  return out;
+}
+
+/// One interpretation's entry of paper_tables.json: what it reads the paper as, and its runs.
+nlohmann::json interpretation_json(const Interpretation& in, const dem::DemBendingCase& c,
+                                   const std::vector<nlohmann::json>& runs) {
+  nlohmann::json j = {{"name", in.name()},
+                      {"topology", in.topology},
+                      {"bond_pairing", in.bond_pairing},
+                      {"table1_moduli", in.table1_moduli},
+                      {"hertz_radius", in.hertz_radius},
+                      {"hertz_radius_mm", dem::straw_steel_hertz_radius_m(c) * 1e3},
+                      {"ring_contacts", in.ring_contacts},
+                      {"ring_rotation_deg", dem::ring_rotation_rad(c) * 180.0 / std::numbers::pi}};
+  double wall = 0;
+  for (const auto& r : runs) {
+    j["runs"].push_back(r);
+    wall += r["wall_s"].get<double>();
+  }
+  j["wall_s"] = wall;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json paper_tables(const PaperTablesOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string t4 = o.table4_csv.empty() ? next_to(o.case_path, "table4.csv") : o.table4_csv;
   const std::string f5 = o.fig5_csv.empty() ? next_to(o.case_path, "fig5_ends.csv") : o.fig5_csv;
@@ -284,39 +346,10 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
   } else {
     for (const auto& n : o.only) list.push_back(Interpretation::from_name(n));
   }
-  const Interpretation own = interpretation_of(base);
-
-  // Every (interpretation, point) is an independent DEM run (cases/src/parallel_for.h): results are
-  // stored by index, so they do not depend on the number of threads.
-  const std::size_t n_points = points.size(), n_jobs = list.size() * n_points;
   std::vector<dem::DemBendingCase> cases;
   for (const auto& i : list) cases.push_back(apply(base, i));
-  RunEstimate total;  // guard rails (cases/src/run_budget.h): the sum of the runs, over the jobs
-  {
-    std::string first;
-    for (std::size_t k = 0; k < n_jobs; ++k) {
-      const RunEstimate e = dem::estimate_dem_run(with_point(cases[k / n_points], points[k % n_points]));
-      if (first.empty()) first = e.what;
-      total += e;
-    }
-    total.seconds /= std::max(1, o.jobs);
-    total.what = std::to_string(n_jobs) + " paper-tables runs over " + std::to_string(std::max(1, o.jobs)) +
-                 " jobs (the first: " + first + ")";
-    total.time_key = "--only (fewer interpretations) or --jobs";
-    check_run_budget(o.case_path, total, o.force);
-  }
-  std::vector<nlohmann::json> out(n_jobs);
-  std::atomic<std::size_t> done{0};
-  std::mutex io;
-  Progress progress("paper-tables", o.progress,
-                    std::to_string(list.size()) + " interpretations x " + std::to_string(n_points) + " points");
-  parallel_for(n_jobs, o.jobs, [&](std::size_t k) {
-    out[k] = run_point(cases[k / n_points], points[k % n_points]);
-    const std::size_t d = ++done;
-    std::lock_guard<std::mutex> lock(io);
-    progress.update(static_cast<double>(d) / n_jobs, std::to_string(d) + " / " + std::to_string(n_jobs) + " runs");
-  });
-  progress.done(std::to_string(n_jobs) + " runs");
+  const RunEstimate total = check_paper_tables_budget(cases, points, o);
+  const std::vector<nlohmann::json> out = run_points(cases, points, o);
 
   nlohmann::json j;
   j["case"] = o.case_path;
@@ -325,7 +358,7 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
   j["method"] = o.method;
   j["estimated_wall_s"] = total.seconds;  // the guard rails' estimate, against "wall_s"
   j["max_indenter_travel_mm"] = o.max_indenter_travel_m * 1e3;
-  j["case_interpretation"] = own.name();
+  j["case_interpretation"] = interpretation_of(base).name();
   j["evaluation_deflection_mm"] = base.evaluation.deflection_m * 1e3;
   j["unit_outer_radius_mm"] = dem::unit_outer_radius_m(base) * 1e3;
   j["sphere_radius_mm"] = dem::straw_steel_hertz_radius_m(dem::with_straw_steel_hertz_radius(base, 0.0)) * 1e3;
@@ -334,24 +367,16 @@ nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
                            {"k_nb_N_per_m3", p.k_nb_N_per_m3}, {"k_tb_N_per_m3", p.k_tb_N_per_m3},
                            {"paper_E_GPa", p.paper_E_GPa}});
   j["interpretations"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    nlohmann::json in = {{"name", list[i].name()},
-                         {"topology", list[i].topology},
-                         {"bond_pairing", list[i].bond_pairing},
-                         {"table1_moduli", list[i].table1_moduli},
-                         {"hertz_radius", list[i].hertz_radius},
-                         {"hertz_radius_mm", dem::straw_steel_hertz_radius_m(cases[i]) * 1e3},
-                         {"ring_contacts", list[i].ring_contacts},
-                         {"ring_rotation_deg", dem::ring_rotation_rad(cases[i]) * 180.0 / std::numbers::pi}};
-    double wall = 0;
-    for (std::size_t p = 0; p < n_points; ++p) {
-      in["runs"].push_back(out[i * n_points + p]);
-      wall += out[i * n_points + p]["wall_s"].get<double>();
-    }
-    in["wall_s"] = wall;
-    j["interpretations"].push_back(in);
-  }
+  for (std::size_t i = 0; i < list.size(); ++i)
+    j["interpretations"].push_back(interpretation_json(
+        list[i], cases[i],
+        std::vector<nlohmann::json>(out.begin() + i * points.size(), out.begin() + (i + 1) * points.size())));
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return j;
+}
+
+nlohmann::json run_paper_tables(const PaperTablesOptions& o) {
+  const nlohmann::json j = paper_tables(o);
   make_directories(o.out_dir);
   write_json(o.out_dir + "/paper_tables.json", j);
   write_paper_tables_report(o.out_dir);

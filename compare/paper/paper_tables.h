@@ -80,7 +80,10 @@ struct PaperTablesOptions {
   bool progress = true;
   bool force = false;  // run even when the estimate exceeds the guard rails (cases/src/run_budget.h)
 };
-/// Run every point under every interpretation; writes DIR/paper_tables.json, then the report.
+/// Run every point under every interpretation; the results as paper_tables.json holds them (no files
+/// written).
+nlohmann::json paper_tables(const PaperTablesOptions& o);
+/// paper_tables(), written to DIR/paper_tables.json, then the report from that file.
 nlohmann::json run_paper_tables(const PaperTablesOptions& o);
 /// From DIR/paper_tables.json alone: paper_tables.csv (one row per interpretation and point, every
 /// reading and log ratio), paper_tables_ranking.csv, paper_tables_{best,case}.{svg,png} (ours vs the
