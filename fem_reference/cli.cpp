@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cases/src/bending.h"
@@ -51,41 +52,58 @@ Plot convergence_plot(const TubeSequence& h, const TubeSequence& p) {
   return plot;
 }
 
-void run_fem(const std::string& case_path, const std::string& out, bool convergence,
-             bool verbose, bool force) {
+/// What `straw fem` writes: summary.json, and with --convergence both sequences' tables and their plot.
+struct FemRun {
+  nlohmann::json summary;
+  std::optional<TubeSequence> h, p;
+};
+
+/// The FE run (or the h- and p-sequences of [fem.convergence]); the only files written are deal.II's
+/// own VTU records under `vtu_dir` (the field stays in the model).
+FemRun fem_run(const TubeCase& c, const std::string& case_path, const std::string& vtu_dir, bool convergence,
+               bool verbose) {
+  FemRun run;
+  nlohmann::json& summary = run.summary;
+  if (!convergence) {
+    TubeOptions o;
+    o.vtu_dir = vtu_dir;
+    o.verbose = verbose;
+    summary = run_tube_bending(c, o).to_json();
+  } else {
+    run.h = run_h_sequence(c, c.fem.h_refinements, vtu_dir, verbose);
+    run.p = run_p_sequence(c, c.fem.p_degrees, "", verbose);
+    TubeResult fine = run.h->runs.back();
+    fine.gci = run.h->gci();
+    summary = fine.to_json();
+    summary["convergence"] = {{"h", run.h->to_json()}, {"p", run.p->to_json()}};
+    summary["slope_beam_extrapolated_N_per_mm"] = run.h->beam.extrapolated * 1e-3;
+    summary["slope_load_extrapolated_N_per_mm"] = run.h->load.extrapolated * 1e-3;
+  }
+  summary["case_file"] = case_path;
+  summary["case_name"] = c.name;
+  summary["vtu"] = "tube_0000.pvtu";
+  return run;
+}
+
+void write_fem_run(const std::string& dir, const FemRun& run) {
+  if (run.h) {
+    write_csv(dir + "/convergence_h.csv", run.h->to_csv());
+    write_csv(dir + "/convergence_p.csv", run.p->to_csv());
+    write_plot(dir + "/convergence.svg", convergence_plot(*run.h, *run.p));
+  }
+  write_json(dir + "/summary.json", run.summary);
+}
+
+void run_fem(const std::string& case_path, const std::string& out, bool convergence, bool verbose, bool force) {
   const TubeCase c = load_tube_case(case_path);
   // Guard rails: refused before the module loads (cases/src/run_budget.h).
   check_run_budget(case_path, convergence ? estimate_tube_sequences(c) : estimate_tube_run(c), force);
   const bool root = mpi_rank() == 0;
   if (root) make_directories(out);
-  nlohmann::json summary;
-  if (!convergence) {
-    TubeOptions o;
-    o.vtu_dir = out;
-    o.verbose = verbose;
-    const TubeResult r = run_tube_bending(c, o);
-    summary = r.to_json();
-  } else {
-    const TubeSequence h = run_h_sequence(c, c.fem.h_refinements, out, verbose);
-    const TubeSequence p = run_p_sequence(c, c.fem.p_degrees, "", verbose);
-    TubeResult fine = h.runs.back();
-    fine.gci = h.gci();
-    summary = fine.to_json();
-    summary["convergence"] = {{"h", h.to_json()}, {"p", p.to_json()}};
-    summary["slope_beam_extrapolated_N_per_mm"] = h.beam.extrapolated * 1e-3;
-    summary["slope_load_extrapolated_N_per_mm"] = h.load.extrapolated * 1e-3;
-    if (root) {
-      write_csv(out + "/convergence_h.csv", h.to_csv());
-      write_csv(out + "/convergence_p.csv", p.to_csv());
-      write_plot(out + "/convergence.svg", convergence_plot(h, p));
-    }
-  }
-  summary["case_file"] = case_path;
-  summary["case_name"] = c.name;
-  summary["vtu"] = "tube_0000.pvtu";
+  const FemRun run = fem_run(c, case_path, out, convergence, verbose);
   if (root) {
-    write_json(out + "/summary.json", summary);
-    std::cout << summary.dump(2) << "\n";
+    write_fem_run(out, run);
+    std::cout << run.summary.dump(2) << "\n";
   }
 }
 
@@ -130,6 +148,66 @@ void run_beam(const std::string& case_path, const std::string& json_out) {
   if (!json_out.empty()) write_json(json_out, j);
 }
 
+/// A sequence of the benchmark as bench_fem.json holds it: its table, wall time and ranks.
+nlohmann::json bench_sequence_json(const TubeSequence& s, double wall_s) {
+  nlohmann::json j = s.to_json();
+  j["total_wall_s"] = wall_s;
+  j["mpi_ranks"] = mpi_size();
+  return j;
+}
+
+/// Time and memory against unknowns, CG + ML AMG with the rigid-body modes, up to `max_dofs`.
+CsvTable bench_scaling(const TubeCase& c, double max_dofs, bool verbose, bool root) {
+  CsvTable t;
+  t.columns = {"dofs", "cells", "wall_s", "assemble_s", "solve_s", "cg_iterations", "memory_peak_MB", "mpi_ranks"};
+  double last_dofs = 0;
+  for (unsigned ref = 0; ref <= 4 && last_dofs < max_dofs; ++ref)
+    for (unsigned scale : {2u, 3u}) {  // cells_around 16 or 24 (x 1.5), axial cells alike
+      if (last_dofs >= max_dofs) break;
+      TubeCase ci = c;
+      ci.fem.solver = SolverKind::cg_amg;
+      ci.fem.solver_tolerance = 1e-10;
+      ci.fem.refinement = ref;
+      ci.fem.cells_around = 8 * scale;
+      ci.fem.axial_cell_m = c.fem.axial_cell_m * 2.0 / scale;
+      TubeOptions o;
+      o.verbose = verbose;
+      const TubeResult r = run_tube_bending(ci, o);
+      last_dofs = static_cast<double>(r.dofs);
+      t.rows.push_back({double(r.dofs), double(r.cells), r.wall_s, r.assemble_s, r.solve_s, double(r.solver_iterations),
+                        r.memory_peak_MB, double(r.mpi_ranks)});
+      if (root)
+        std::cout << "bench fem: " << r.dofs << " dofs: " << format_significant(r.wall_s, 4) << " s (assemble "
+                  << format_significant(r.assemble_s, 3) << " s, solve " << format_significant(r.solve_s, 3) << " s, "
+                  << r.solver_iterations << " CG iterations), peak memory " << format_significant(r.memory_peak_MB, 4)
+                  << " MB per rank" << std::endl;
+    }
+  return t;
+}
+
+Plot scaling_plot(const CsvTable& t) {
+  Plot p;
+  p.title = "FE tube, CG + ML AMG: time and memory against unknowns";
+  p.x_label = "unknowns";
+  p.y_label = "wall time (s) / peak memory (GB)";
+  p.log_x = p.log_y = true;
+  PlotSeries time, mem, lin;
+  time.label = "wall time (s)";
+  mem.label = "peak memory per rank (GB)";
+  lin.label = "linear in unknowns";
+  for (const auto& row : t.rows) {
+    time.x.push_back(row[0]);
+    time.y.push_back(row[2]);
+    mem.x.push_back(row[0]);
+    mem.y.push_back(row[6] / 1024.0);
+    lin.x.push_back(row[0]);
+    lin.y.push_back(t.rows.back()[2] * row[0] / t.rows.back()[0]);
+  }
+  time.style = mem.style = "linespoints";
+  p.series = {time, mem, lin};
+  return p;
+}
+
 void run_bench(const std::string& case_path, const std::string& out, double max_dofs,
                unsigned gci_cells_around, double gci_axial_mm, bool verbose) {
   const TubeCase c = load_tube_case(case_path);
@@ -147,9 +225,7 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   const auto t0 = std::chrono::steady_clock::now();
   const TubeSequence h = run_h_sequence(coarse, {0, 1, 2}, "", verbose);
   const double t_gci = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  report["gci_study"] = h.to_json();
-  report["gci_study"]["total_wall_s"] = t_gci;
-  report["gci_study"]["mpi_ranks"] = mpi_size();
+  report["gci_study"] = bench_sequence_json(h, t_gci);
   if (root)
     std::cout << "bench fem: paper tube h-sequence " << h.runs.front().dofs << " .. " << h.runs.back().dofs
               << " dofs: slope_beam " << format_significant(h.runs.back().slope_beam_N_per_m * 1e-3, 6) << " N/mm (GCI "
@@ -162,9 +238,7 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   const auto t1 = std::chrono::steady_clock::now();
   const TubeSequence p = run_p_sequence(coarse, {2, 3, 4}, "", verbose);
   const double t_p = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  report["gci_study_p"] = p.to_json();
-  report["gci_study_p"]["total_wall_s"] = t_p;
-  report["gci_study_p"]["mpi_ranks"] = mpi_size();
+  report["gci_study_p"] = bench_sequence_json(p, t_p);
   if (root)
     std::cout << "bench fem: paper tube p-sequence Q2-Q4, " << p.runs.front().dofs << " .. " << p.runs.back().dofs
               << " dofs: slope_beam " << format_significant(p.runs.back().slope_beam_N_per_m * 1e-3, 6) << " N/mm (GCI "
@@ -173,32 +247,8 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
               << format_significant(100 * p.load.gci_fine, 3) << " %), " << format_significant(t_p, 3) << " s on "
               << mpi_size() << " rank(s)\n";
 
-  // 2. Time and memory against unknowns, CG + ML AMG with the rigid-body modes.
-  CsvTable t;
-  t.columns = {"dofs", "cells", "wall_s", "assemble_s", "solve_s", "cg_iterations",
-               "memory_peak_MB", "mpi_ranks"};
-  double last_dofs = 0;
-  for (unsigned ref = 0; ref <= 4 && last_dofs < max_dofs; ++ref)
-    for (unsigned scale : {2u, 3u}) {  // cells_around 16 or 24 (x 1.5), axial cells alike
-      if (last_dofs >= max_dofs) break;
-      TubeCase ci = c;
-      ci.fem.solver = SolverKind::cg_amg;
-      ci.fem.solver_tolerance = 1e-10;
-      ci.fem.refinement = ref;
-      ci.fem.cells_around = 8 * scale;
-      ci.fem.axial_cell_m = c.fem.axial_cell_m * 2.0 / scale;
-      TubeOptions o;
-      o.verbose = verbose;
-      const TubeResult r = run_tube_bending(ci, o);
-      last_dofs = static_cast<double>(r.dofs);
-      t.rows.push_back({double(r.dofs), double(r.cells), r.wall_s, r.assemble_s, r.solve_s,
-                        double(r.solver_iterations), r.memory_peak_MB, double(r.mpi_ranks)});
-      if (root)
-        std::cout << "bench fem: " << r.dofs << " dofs: " << format_significant(r.wall_s, 4) << " s (assemble "
-                  << format_significant(r.assemble_s, 3) << " s, solve " << format_significant(r.solve_s, 3) << " s, "
-                  << r.solver_iterations << " CG iterations), peak memory " << format_significant(r.memory_peak_MB, 4)
-                  << " MB per rank" << std::endl;
-    }
+  // 2. Time and memory against unknowns.
+  const CsvTable t = bench_scaling(c, max_dofs, verbose, root);
   report["scaling"] = nlohmann::json::array();
   for (const auto& row : t.rows) {
     nlohmann::json r;
@@ -208,26 +258,7 @@ void run_bench(const std::string& case_path, const std::string& out, double max_
   if (root && !out.empty()) write_json(out + "/bench_fem.json", report);
   if (root && !out.empty() && !t.rows.empty()) {  // --max-dofs 0: the GCI study only
     write_csv(out + "/bench_fem_scaling.csv", t);
-    Plot p;
-    p.title = "FE tube, CG + ML AMG: time and memory against unknowns";
-    p.x_label = "unknowns";
-    p.y_label = "wall time (s) / peak memory (GB)";
-    p.log_x = p.log_y = true;
-    PlotSeries time, mem, lin;
-    time.label = "wall time (s)";
-    mem.label = "peak memory per rank (GB)";
-    lin.label = "linear in unknowns";
-    for (const auto& row : t.rows) {
-      time.x.push_back(row[0]);
-      time.y.push_back(row[2]);
-      mem.x.push_back(row[0]);
-      mem.y.push_back(row[6] / 1024.0);
-      lin.x.push_back(row[0]);
-      lin.y.push_back(t.rows.back()[2] * row[0] / t.rows.back()[0]);
-    }
-    time.style = mem.style = "linespoints";
-    p.series = {time, mem, lin};
-    write_plot(out + "/bench_fem_scaling.svg", p);
+    write_plot(out + "/bench_fem_scaling.svg", scaling_plot(t));
   }
 }
 

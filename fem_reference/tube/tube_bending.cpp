@@ -55,6 +55,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -789,6 +790,77 @@ int mpi_size() {
   return static_cast<int>(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD));
 }
 
+namespace {
+
+/// Self-equilibrated patches: F/4 down on the quarter of the load patch, F/4 up on the half of
+/// one support patch, each normalised by its own discrete integral so the resultants are exact.
+void solve_traction_load(TubeModel& model, const TubeCase& c, double F, Vec& u, TubeResult& r) {
+  model.make_constraints(true, 0.0);
+  model.setup_matrix();
+  const double I_load = model.patch_integral(model.load_patch());
+  const double I_sup = model.patch_integral(model.support_patch());
+  // A patch narrower than the spacing of the face quadrature points carries no traction: the
+  // load would be 0/0 (a NaN solution), and without the support patch the tube has no support.
+  // Bad input (exit code 2): the case's patch keys.
+  if (!(I_load > 0)) throw InputError(c.source, 0, "[fem] load_patch_length_mm", patch_message(c, "load"));
+  if (!(I_sup > 0)) throw InputError(c.source, 0, "[fem] support_patch_length_mm", patch_message(c, "support"));
+  model.check_rigid_modes("symmetry planes and the fixed point at (r_out, 0, 0)");
+  const Patch lp = model.load_patch(), sp = model.support_patch();
+  const double Fq = F / 4.0;
+  Timer t;
+  model.assemble_matrix([&](Vector<double>& fe_rhs, const auto& cell) {
+    model.boundary_traction(fe_rhs, cell, outer_surface, [&](const Point<dim>& x) {
+      Tensor<1, dim> t;
+      t[1] = -Fq * lp(x) / I_load + Fq * sp(x) / I_sup;
+      return t;
+    });
+  });
+  r.assemble_s = t.wall_time();
+  t.restart();
+  r.solver_iterations = model.solve(u);
+  r.solve_s = t.wall_time();
+}
+
+/// Displacement control: the indenter lowered by `d` (the response is nonlinear in d as the
+/// contact zone grows; the slopes are secants at that deflection).  Returns the indenter's force.
+double solve_contact_load(TubeModel& model, const TubeCase& c, double d, Vec& u, TubeResult& r) {
+  model.prepare_contact();
+  model.check_rigid_modes(model.support_weight() > 0 ? "symmetry planes and the support patch"
+                                                     : patch_message(c, "support"));
+  Timer t;
+  const double F = model.solve_contact(d, u, r.active_set_iterations);
+  r.solve_s = t.wall_time();
+  return F;
+}
+
+/// The slopes and Eq. 6 moduli of the solved field `u` under `F_total`, and beam theory's slopes;
+/// returns the load line's deflection (the indenter's imposed `d_imposed` under contact).
+double read_slopes(TubeModel& model, const TubeCase& c, const Vec& u, double F_total, std::optional<double> d_imposed,
+                   TubeResult& r) {
+  const Vec ug = model.ghosted(u);
+  const double d_load =
+      d_imposed ? *d_imposed
+                : model.patch_average(ug, model.support_patch()) - model.patch_average(ug, model.load_patch());
+  const double d_beam = model.section_average(ug, model.geometry().support_z) - model.section_average(ug, 0.0);
+  check_deflection(d_load / F_total, "load-point");
+  check_deflection(d_beam / F_total, "section-averaged");
+  r.slope_load_N_per_m = F_total / d_load;
+  r.slope_beam_N_per_m = F_total / d_beam;
+  const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
+  r.E_eq6_load_Pa = modulus_eq6(r.slope_load_N_per_m, c.rig.span_m, I);
+  r.E_eq6_beam_Pa = modulus_eq6(r.slope_beam_N_per_m, c.rig.span_m, I);
+  r.force_at_evaluation_N = r.slope_load_N_per_m * c.evaluation.deflection_m;
+
+  const beam::TubeSection sec{c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
+  const auto bm = beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa,
+                                                             c.material.nu_LT);
+  r.slope_timoshenko_N_per_m = 1.0 / beam::timoshenko_compliance(c.rig.span_m, sec, bm);
+  r.slope_euler_bernoulli_N_per_m = 1.0 / beam::euler_bernoulli_compliance(c.rig.span_m, sec, bm);
+  return d_load;
+}
+
+}  // namespace
+
 TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
   mpi_session();
   MPI_Comm comm = MPI_COMM_WORLD;
@@ -798,75 +870,19 @@ TubeResult run_tube_bending(const TubeCase& c, const TubeOptions& options) {
   r.degree = c.fem.degree;
   r.refinement = c.fem.refinement;
   r.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
-  const double F = 1.0;  // total load (N); the problem is linear
+  const double F = 1.0;  // total load (N) of the traction model; the problem is linear
   Vec u;
-
-  if (c.fem.load == LoadModel::traction) {
-    // Self-equilibrated patches: F/4 down on the quarter of the load patch, F/4 up on the half of
-    // one support patch, each normalised by its own discrete integral so the resultants are exact.
-    model.make_constraints(true, 0.0);
-    model.setup_matrix();
-    const double I_load = model.patch_integral(model.load_patch());
-    const double I_sup = model.patch_integral(model.support_patch());
-    // A patch narrower than the spacing of the face quadrature points carries no traction: the
-    // load would be 0/0 (a NaN solution), and without the support patch the tube has no support.
-    // Bad input (exit code 2): the case's patch keys.
-    if (!(I_load > 0)) throw InputError(c.source, 0, "[fem] load_patch_length_mm", patch_message(c, "load"));
-    if (!(I_sup > 0)) throw InputError(c.source, 0, "[fem] support_patch_length_mm", patch_message(c, "support"));
-    model.check_rigid_modes("symmetry planes and the fixed point at (r_out, 0, 0)");
-    const Patch lp = model.load_patch(), sp = model.support_patch();
-    const double Fq = F / 4.0;
-    Timer t;
-    model.assemble_matrix([&](Vector<double>& fe_rhs, const auto& cell) {
-      model.boundary_traction(fe_rhs, cell, outer_surface, [&](const Point<dim>& x) {
-        Tensor<1, dim> t;
-        t[1] = -Fq * lp(x) / I_load + Fq * sp(x) / I_sup;
-        return t;
-      });
-    });
-    r.assemble_s = t.wall_time();
-    t.restart();
-    r.solver_iterations = model.solve(u);
-    r.solve_s = t.wall_time();
-  }
-  double F_contact = 0, d_contact = 0;
-  if (c.fem.load == LoadModel::contact) {
-    // Displacement control: the indenter lowered by the evaluation deflection (the response is
-    // nonlinear in d as the contact zone grows; the slopes are secants at that deflection).
-    model.prepare_contact();
-    model.check_rigid_modes(model.support_weight() > 0
-                                ? "symmetry planes and the support patch"
-                                : patch_message(c, "support"));
-    d_contact = c.evaluation.deflection_m;
-    Timer t;
-    F_contact = model.solve_contact(d_contact, u, r.active_set_iterations);
-    r.solve_s = t.wall_time();
-  }
-
-  const Vec ug = model.ghosted(u);
   const bool contact = c.fem.load == LoadModel::contact;
-  const double F_total = contact ? F_contact : F;
-  const double d_load = contact ? d_contact
-                                : model.patch_average(ug, model.support_patch()) -
-                                      model.patch_average(ug, model.load_patch());
-  const double d_beam = model.section_average(ug, model.geometry().support_z) -
-                        model.section_average(ug, 0.0);
-  check_deflection(d_load / F_total, "load-point");
-  check_deflection(d_beam / F_total, "section-averaged");
-  r.slope_load_N_per_m = F_total / d_load;
-  r.slope_beam_N_per_m = F_total / d_beam;
-  const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
-  r.E_eq6_load_Pa = modulus_eq6(r.slope_load_N_per_m, c.rig.span_m, I);
-  r.E_eq6_beam_Pa = modulus_eq6(r.slope_beam_N_per_m, c.rig.span_m, I);
-  r.force_at_evaluation_N = r.slope_load_N_per_m * c.evaluation.deflection_m;
+  double d_load = 0;
+  if (contact) {
+    const double d = c.evaluation.deflection_m;
+    d_load = read_slopes(model, c, u, solve_contact_load(model, c, d, u, r), d, r);
+  } else {
+    solve_traction_load(model, c, F, u, r);
+    d_load = read_slopes(model, c, u, F, std::nullopt, r);
+  }
   r.dofs = model.n_dofs();
   r.cells = model.n_cells();
-
-  const beam::TubeSection sec{c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
-  const auto bm = beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa,
-                                                             c.material.nu_LT);
-  r.slope_timoshenko_N_per_m = 1.0 / beam::timoshenko_compliance(c.rig.span_m, sec, bm);
-  r.slope_euler_bernoulli_N_per_m = 1.0 / beam::euler_bernoulli_compliance(c.rig.span_m, sec, bm);
 
   if (!options.vtu_dir.empty()) {
     // Scaled to the evaluation deflection ([evaluation] deflection_mm on the load line).
