@@ -75,6 +75,75 @@ InteractionParameters read_interaction(const Table& t, const std::string& prefix
   return p;
 }
 
+/// [dem.bond]: the bond law's parameters; the contact radius that forms per-sphere bonds.
+BondParameters read_bond(const Table& b, StrawModel& model) {
+  BondParameters bond;
+  bond.disk_radius_m = 1e-3 * b.number("disk_radius_mm", positive);
+  bond.normal_stiffness_per_area_N_per_m3 = b.number("normal_stiffness_per_area_N_per_m3", positive);
+  bond.shear_stiffness_per_area_N_per_m3 = b.number("shear_stiffness_per_area_N_per_m3", positive);
+  bond.critical_normal_stress_Pa = 1e6 * b.number("critical_normal_stress_MPa", positive);
+  bond.critical_shear_stress_Pa = 1e6 * b.number("critical_shear_stress_MPa", positive);
+  if (model.topology == Topology::axis) {
+    if (b.has("contact_radius_mm"))
+      b.fail("contact_radius_mm", "only used by the 'contact' and 'fully_bonded' topologies, not 'axis'");
+  } else {
+    model.bond_contact_radius_m = 1e-3 * b.number("contact_radius_mm", positive);
+  }
+  b.finish();
+  return bond;
+}
+
+/// [dem.materials]: Table 1 as printed, how its moduli are read, the contacts' parameters.
+void read_materials(const Table& m, StrawModel& model) {
+  model.straw_table1.shear_modulus_Pa = 1e6 * m.number("straw_shear_modulus_MPa", positive);
+  model.straw_table1.poisson_ratio = m.number("straw_poisson_ratio", poisson_ratio);
+  model.steel_table1.shear_modulus_Pa = 1e9 * m.number("steel_shear_modulus_GPa", positive);
+  model.steel_table1.poisson_ratio = m.number("steel_poisson_ratio", poisson_ratio);
+  model.table1_moduli = table1_moduli_from_name(
+      m.choice_or("table1_moduli", {"shear_modulus", "youngs_modulus"}, "shear_modulus"));
+  apply_table1_moduli(model);
+  model.steel_density_kg_per_m3 = m.number("steel_density_kg_per_m3", positive);
+  model.straw_steel = read_interaction(m, "straw_steel");
+  if (auto r = m.optional_number("straw_steel_hertz_radius_mm", positive)) model.straw_steel.hertz_radius_m = 1e-3 * *r;
+  if (m.boolean_or("straw_straw_contact", false)) model.straw_straw = read_interaction(m, "straw_straw");
+  m.finish();
+}
+
+/// [dem.solver]: the route (explicit or quasi-static) and its settings; every key has a default.
+void read_solver(const Table& s, SolverSettings& solver, StrawModel& model) {
+  solver.time_step_s = s.optional_number("time_step_s", positive);
+  solver.dt_safety = s.number_or("dt_safety", solver.dt_safety, Bounds{0.0, 1.0, true, false});
+  solver.local_damping = s.number_or("local_damping", solver.local_damping, fraction_open);
+  if (auto v = s.optional_number("loading_speed_mm_per_s", positive)) solver.loading_speed_m_per_s = 1e-3 * *v;
+  solver.loading_periods = s.optional_number("loading_periods", positive);
+  if (solver.loading_periods && solver.loading_speed_m_per_s)
+    s.fail("loading_periods", "give either loading_speed_mm_per_s or loading_periods, not both");
+  solver.stop_deflection_factor =
+      s.number_or("stop_deflection_factor", solver.stop_deflection_factor, Bounds{1.0, 100.0, false, false});
+  solver.max_indenter_travel_m = 1e-3 * s.number_or("max_indenter_travel_mm", 4.0, positive);
+  solver.record_every_m = 1e-3 * s.number_or("record_every_mm", 0.002, positive);
+  solver.vtk_snapshots = static_cast<int>(s.integer_or("vtk_snapshots", solver.vtk_snapshots, 0, 1000));
+  solver.settle_time_s = s.number_or("settle_time_s", solver.settle_time_s, non_negative);
+  solver.ramp_time_s = s.optional_number("ramp_time_s", non_negative);
+  solver.bond_evaluation = bond_evaluation_from_name(
+      s.choice_or("bond_evaluation", {"per_bond", "interface"}, to_string(solver.bond_evaluation)));
+  solver.method = solver_method_from_name(s.choice_or("method", {"explicit", "quasi_static"}, "explicit"));
+  if (auto v = s.optional_number("quasi_static_increment_mm", positive)) {
+    if (solver.method != SolverMethod::quasi_static)
+      s.fail("quasi_static_increment_mm", "only used by method = \"quasi_static\"");
+    solver.quasi_static_increment_m = 1e-3 * *v;
+  }
+  if (auto f = s.optional_number("density_scaling", Bounds{1.0, 1e6, true, true})) {
+    if (solver.method != SolverMethod::explicit_dynamics)
+      s.fail("density_scaling", "only used by method = \"explicit\" (the quasi-static route has no time step)");
+    if (solver.time_step_s) s.fail("density_scaling", "give either time_step_s or density_scaling, not both");
+    solver.density_scaling = *f;
+  }
+  model.mass_integration_columns =
+      static_cast<int>(s.integer_or("mass_integration_columns", model.mass_integration_columns, 20, 5000));
+  s.finish();
+}
+
 }  // namespace
 
 DemBendingCase read_dem_bending_case(const Table& root) {
@@ -88,73 +157,13 @@ DemBendingCase read_dem_bending_case(const Table& root) {
 
   const Table dem = root.table("dem");
   model.topology = topology_from_name(dem.choice("topology", {"axis", "contact", "fully_bonded"}));
-  model.pairing = bond_pairing_from_name(
-      dem.choice_or("bond_pairing", {"potyondy_cundall", "paper_literal"}, "potyondy_cundall"));
+  model.pairing =
+      bond_pairing_from_name(dem.choice_or("bond_pairing", {"potyondy_cundall", "paper_literal"}, "potyondy_cundall"));
   model.support_edge_radius_m = 1e-3 * dem.number_or("support_edge_radius_mm", 0.5, positive);
-
   model.unit = read_unit(dem.table("unit"));
-
-  const Table b = dem.table("bond");
-  c.bond.disk_radius_m = 1e-3 * b.number("disk_radius_mm", positive);
-  c.bond.normal_stiffness_per_area_N_per_m3 = b.number("normal_stiffness_per_area_N_per_m3", positive);
-  c.bond.shear_stiffness_per_area_N_per_m3 = b.number("shear_stiffness_per_area_N_per_m3", positive);
-  c.bond.critical_normal_stress_Pa = 1e6 * b.number("critical_normal_stress_MPa", positive);
-  c.bond.critical_shear_stress_Pa = 1e6 * b.number("critical_shear_stress_MPa", positive);
-  if (model.topology == Topology::axis) {
-    if (b.has("contact_radius_mm"))
-      b.fail("contact_radius_mm", "only used by the 'contact' and 'fully_bonded' topologies, not 'axis'");
-  } else {
-    model.bond_contact_radius_m = 1e-3 * b.number("contact_radius_mm", positive);
-  }
-  b.finish();
-
-  const Table m = dem.table("materials");
-  model.straw_table1.shear_modulus_Pa = 1e6 * m.number("straw_shear_modulus_MPa", positive);
-  model.straw_table1.poisson_ratio = m.number("straw_poisson_ratio", poisson_ratio);
-  model.steel_table1.shear_modulus_Pa = 1e9 * m.number("steel_shear_modulus_GPa", positive);
-  model.steel_table1.poisson_ratio = m.number("steel_poisson_ratio", poisson_ratio);
-  model.table1_moduli = table1_moduli_from_name(
-      m.choice_or("table1_moduli", {"shear_modulus", "youngs_modulus"}, "shear_modulus"));
-  apply_table1_moduli(model);
-  model.steel_density_kg_per_m3 = m.number("steel_density_kg_per_m3", positive);
-  model.straw_steel = read_interaction(m, "straw_steel");
-  if (auto r = m.optional_number("straw_steel_hertz_radius_mm", positive)) model.straw_steel.hertz_radius_m = 1e-3 * *r;
-  if (m.boolean_or("straw_straw_contact", false)) model.straw_straw = read_interaction(m, "straw_straw");
-  m.finish();
-
-  if (auto s = dem.optional_table("solver")) {
-    solver.time_step_s = s->optional_number("time_step_s", positive);
-    solver.dt_safety = s->number_or("dt_safety", solver.dt_safety, Bounds{0.0, 1.0, true, false});
-    solver.local_damping = s->number_or("local_damping", solver.local_damping, fraction_open);
-    if (auto v = s->optional_number("loading_speed_mm_per_s", positive)) solver.loading_speed_m_per_s = 1e-3 * *v;
-    solver.loading_periods = s->optional_number("loading_periods", positive);
-    if (solver.loading_periods && solver.loading_speed_m_per_s)
-      s->fail("loading_periods", "give either loading_speed_mm_per_s or loading_periods, not both");
-    solver.stop_deflection_factor =
-        s->number_or("stop_deflection_factor", solver.stop_deflection_factor, Bounds{1.0, 100.0, false, false});
-    solver.max_indenter_travel_m = 1e-3 * s->number_or("max_indenter_travel_mm", 4.0, positive);
-    solver.record_every_m = 1e-3 * s->number_or("record_every_mm", 0.002, positive);
-    solver.vtk_snapshots = static_cast<int>(s->integer_or("vtk_snapshots", solver.vtk_snapshots, 0, 1000));
-    solver.settle_time_s = s->number_or("settle_time_s", solver.settle_time_s, non_negative);
-    solver.ramp_time_s = s->optional_number("ramp_time_s", non_negative);
-    solver.bond_evaluation = bond_evaluation_from_name(
-        s->choice_or("bond_evaluation", {"per_bond", "interface"}, to_string(solver.bond_evaluation)));
-    solver.method = solver_method_from_name(s->choice_or("method", {"explicit", "quasi_static"}, "explicit"));
-    if (auto v = s->optional_number("quasi_static_increment_mm", positive)) {
-      if (solver.method != SolverMethod::quasi_static)
-        s->fail("quasi_static_increment_mm", "only used by method = \"quasi_static\"");
-      solver.quasi_static_increment_m = 1e-3 * *v;
-    }
-    if (auto f = s->optional_number("density_scaling", Bounds{1.0, 1e6, true, true})) {
-      if (solver.method != SolverMethod::explicit_dynamics)
-        s->fail("density_scaling", "only used by method = \"explicit\" (the quasi-static route has no time step)");
-      if (solver.time_step_s) s->fail("density_scaling", "give either time_step_s or density_scaling, not both");
-      solver.density_scaling = *f;
-    }
-    model.mass_integration_columns =
-        static_cast<int>(s->integer_or("mass_integration_columns", model.mass_integration_columns, 20, 5000));
-    s->finish();
-  }
+  c.bond = read_bond(dem.table("bond"), model);
+  read_materials(dem.table("materials"), model);
+  if (auto s = dem.optional_table("solver")) read_solver(*s, solver, model);
   dem.finish();
   c.model = std::move(model);
   c.solver = std::move(solver);
