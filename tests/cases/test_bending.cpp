@@ -129,3 +129,24 @@ TEST(Results, CsvRoundTripAndErrorsNameLineAndColumn) {
   }
   std::remove(path.c_str());
 }
+
+// parse_csv reads a text as read_csv reads the file holding it: the numbers as written (to_string's ten
+// significant digits, not the table's own), and errors naming the given path and the line.
+TEST(Results, ParseCsvReadsTheTextAsTheFileHoldsIt) {
+  const std::string path = ::testing::TempDir() + "/p.csv";
+  const CsvTable t{{"x_mm", "E_GPa"}, {{1.0 / 3.0, 2.0}, {0.5, 1.23456789012345}}};
+  write_csv(path, t);
+  const CsvTable from_text = parse_csv(t.to_string(), path), from_file = read_csv(path);
+  EXPECT_EQ(from_text.columns, from_file.columns);
+  EXPECT_EQ(from_text.rows, from_file.rows);
+  EXPECT_EQ(from_text.rows[0][0], 0.3333333333);  // as written, not 1/3
+  EXPECT_NE(from_text.rows[0][0], t.rows[0][0]);
+  try {
+    parse_csv("a_mm,b_N\n1,2\n3\n", "table.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "table.csv");
+    EXPECT_EQ(e.line(), 3);
+  }
+  std::remove(path.c_str());
+}

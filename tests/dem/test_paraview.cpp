@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -175,7 +176,15 @@ System bonded_pair() {
   return s;
 }
 
-const fs::path scratch = fs::temp_directory_path() / "straw_paraview_test";
+// A folder of this process: ctest runs the tests of this file in parallel processes (and other
+// checkouts may run them at the same time), so a shared folder would be removed under a running test.
+const fs::path scratch = fs::temp_directory_path() / ("straw_paraview_test_" + std::to_string(::getpid()));
+struct RemoveScratchAtExit {
+  ~RemoveScratchAtExit() {
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+  }
+} remove_scratch_at_exit;
 
 }  // namespace
 
