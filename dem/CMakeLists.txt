@@ -16,6 +16,7 @@ add_library(straw_dem
   io/case_reader.cpp
   io/case_variants.cpp
   io/vtk.cpp
+  io/run_writer.cpp
   cli.cpp)
 find_package(LAPACK REQUIRED)  # banded LU of the quasi-static tangent (Debian liblapack-dev, also a deal.II dependency)
 target_link_libraries(straw_dem PUBLIC straw_case straw_beam Eigen3::Eigen CLI11::CLI11 Threads::Threads LAPACK::LAPACK)

@@ -32,7 +32,8 @@ DemBendingCase read_dem_bending_case(const Table& root);
 DemBendingCase load_dem_bending_case(const std::string& path);
 
 struct RunOptions {
-  std::string output_dir;  // "" = write nothing (sweeps), else CSV, JSON and VTK go here
+  std::string vtk_dir;     // "" = no ParaView snapshots, else written here during the run (DIR/vtk);
+                           // the result files are written afterwards by write_dem_run (dem/io/run_writer.h)
   bool progress = false;   // progress line on stderr
   int threads = 1;         // threads of the bond update (results are identical for any count)
 };
@@ -118,6 +119,10 @@ struct DemDiagnostics {
   int newton_iterations_max = 0;      // in one increment
   std::string stopped_early;          // quasi-static: why loading ended before the stop deflection
   double held_load_max = 0;           // quasi-static: largest load on the held free motions (N; moments / radius)
+  // Provenance for the result files (written by write_dem_run, not part of to_json()):
+  std::string case_source;            // the case file
+  double estimated_cpu_s = 0;         // the guard rails' estimate of this run (dem/run_estimate.h)
+  std::string pvd_path;               // the ParaView collection written during the run ("" = none)
   nlohmann::json to_json() const;
 };
 

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "dem/bending_run.h"
+#include "dem/io/run_writer.h"
 #include "cases/src/format.h"
 #include "dem/straw_model.h"
 #include "dem/rig/three_point_bending.h"
@@ -25,12 +26,13 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
   if (rig_speed) c = with_rig_speed(c);                         // the laboratory's speed from [rig]
   if (speed_scale != 1.0) c = with_speed_scale(c, speed_scale);  // rate studies
   RunOptions o;
-  o.output_dir = out;
+  if (!out.empty()) o.vtk_dir = out + "/vtk";
   o.progress = !quiet;
   o.threads = threads;
   ThreePointBending rig(c);
   check_run_budget(path, rig.estimate(!out.empty()), force);  // guard rails: refused before it starts
   const DemBendingResult r = rig.run(o);
+  if (!out.empty()) write_dem_run(r, out);
   const int per_interface = r.bonds_per_interface.empty() ? 0 : r.bonds_per_interface[r.bonds_per_interface.size() / 2];
   if (r.method == "quasi_static")
     std::printf("%s: topology %s, %ld bonds (%d per middle interface), quasi-static, %ld increments, %ld Newton iterations, %.3f s\n",

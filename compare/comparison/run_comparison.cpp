@@ -13,6 +13,7 @@
 #include "compare/comparison/span_study.h"
 #include "cases/src/run_budget.h"
 #include "dem/bending_run.h"
+#include "dem/io/run_writer.h"
 #include "dem/run_estimate.h"
 #include "fem_reference/run_estimate.h"
 #include "fem_reference/beam/beam_theory.h"
@@ -99,12 +100,12 @@ struct SideBySide {
   std::vector<ComplianceBudget> budgets;
 };
 
-/// `dem_dir` is where the DEM's rig writes its own result files (dem/rig), empty for none.
-SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& tc, const std::string& dem_dir,
+/// `dem_vtk_dir` is where the DEM run writes its ParaView snapshots, empty for none.
+SideBySide run_side_by_side(const dem::DemBendingCase& dc, const fem::TubeCase& tc, const std::string& dem_vtk_dir,
                             bool progress, int threads, bool run_fem = true) {
   SideBySide r;
   dem::RunOptions dopt;
-  dopt.output_dir = dem_dir;
+  dopt.vtk_dir = dem_vtk_dir;
   dopt.progress = progress;
   dopt.threads = threads;
   r.dem = dem::run_dem_bending_test(dc, dopt);
@@ -263,6 +264,7 @@ namespace {
 /// Everything one comparison computed, before anything is written (write_comparison writes it).
 struct ComparisonRun {
   ComparisonOutcome outcome;
+  dem::DemBendingResult dem;   // DIR/dem/ (write_dem_run); its ParaView snapshots were written during the run
   fem::TubeResult fem;         // DIR/fem/summary.json
   std::vector<Study> studies;  // DIR/studies/NAME.json
   nlohmann::json summary;      // DIR/comparison.json
@@ -331,12 +333,13 @@ nlohmann::json comparison_summary(const std::string& case_path, const Comparison
   return j;
 }
 
-/// The comparison's runs; the only files written are the DEM rig's own (`dem_dir`, dem/rig).
+/// The comparison's runs; the only files written are the DEM run's ParaView snapshots (`dem_vtk_dir`).
 ComparisonRun compute_comparison(const std::string& case_path, const ComparisonCase& loaded, const CompareOptions& opt,
-                                 const std::string& dem_dir) {
+                                 const std::string& dem_vtk_dir) {
   const auto t_start = std::chrono::steady_clock::now();
   ComparisonRun run;
-  const SideBySide r = run_side_by_side(loaded.dc, loaded.tc, dem_dir, opt.progress, opt.threads);
+  const SideBySide r = run_side_by_side(loaded.dc, loaded.tc, dem_vtk_dir, opt.progress, opt.threads);
+  run.dem = r.dem;
   run.fem = r.fem;
   run.outcome.quantities = side_by_side_quantities(r, loaded.tc, loaded.cs);
   StudiesRun studies = run_studies(loaded, r, opt);
@@ -350,6 +353,7 @@ ComparisonRun compute_comparison(const std::string& case_path, const ComparisonC
 
 /// The one writer of a comparison's results.
 void write_comparison(const std::string& dir, const ComparisonRun& run) {
+  dem::write_dem_run(run.dem, dir + "/dem");
   make_directories(dir + "/fem");
   write_json(dir + "/fem/summary.json", run.fem.to_json());
   for (const Study& st : run.studies) write_study(dir, st);
@@ -363,7 +367,7 @@ ComparisonOutcome run_comparison(const std::string& case_path, const CompareOpti
   check_run_budget(case_path, estimate_comparison(loaded.dc, loaded.tc, loaded.cs, opt.studies),
                    opt.force);  // guard rails
   make_directories(opt.out_dir);
-  const ComparisonRun run = compute_comparison(case_path, loaded, opt, opt.out_dir + "/dem");
+  const ComparisonRun run = compute_comparison(case_path, loaded, opt, opt.out_dir + "/dem/vtk");
   write_comparison(opt.out_dir, run);
   write_comparison_report(opt.out_dir);  // from the files just written, as `straw report DIR`
   return run.outcome;

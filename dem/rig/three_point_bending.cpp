@@ -646,27 +646,6 @@ void ThreePointBending::chain_budget(DemBendingResult& r) const {
   }
 }
 
-void ThreePointBending::write_outputs(const DemBendingResult& r, const std::string& dir) const {
-  make_directories(dir);
-  CsvTable t;
-  t.columns = {"time_s", "indenter_displacement_mm", "centreline_deflection_mm", "force_N", "kinetic_energy_J",
-               "bond_energy_J"};
-  if (chain_) t.columns.push_back("chain_deflection_mm");
-  if (quasi_static_) t.columns.push_back("newton_iterations");
-  for (std::size_t i = 0; i < r.force_N.size(); ++i) {
-    t.rows.push_back({r.time_s[i], 1e3 * r.indenter_displacement_m[i], 1e3 * r.centreline_deflection_m[i],
-                      r.force_N[i], r.kinetic_energy_J[i], r.bond_energy_J[i]});
-    if (chain_) t.rows.back().push_back(1e3 * r.chain_deflection_m[i]);
-    if (quasi_static_) t.rows.back().push_back(r.newton_iterations[i]);
-  }
-  write_csv(dir + "/force_displacement.csv", t);
-  nlohmann::json j = r.to_json();
-  j["case"] = case_.source;
-  j["estimated_cpu_s"] = estimated_cpu_s_;  // the guard rails' estimate (dem/run_estimate.h)
-  if (case_.solver.vtk_snapshots > 0) j["pvd"] = std::string("vtk/") + ParaViewSeries::collection_name;
-  write_json(dir + "/summary.json", j);
-}
-
 DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   if (opt.threads < 1) throw std::invalid_argument("RunOptions::threads must be >= 1");
   system_.threads = opt.threads;
@@ -675,14 +654,18 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   const SolverSettings& so = case_.solver;
   const double d_stop = so.stop_deflection_factor * case_.evaluation.deflection_m;
   DemBendingResult r = result_header();
-  estimated_cpu_s_ = estimate(!opt.output_dir.empty()).seconds;  // before the run changes the bonds' evaluation
+  r.case_source = case_.source;
+  r.estimated_cpu_s = estimate(!opt.vtk_dir.empty()).seconds;  // before the run changes the bonds' evaluation
 
   start_loading();
   // ParaView snapshots (dem/io/vtk.h), timed as the curve's time column (the quasi-static route's
   // loading time at the case's speed).
-  const int vtk_total = opt.output_dir.empty() ? 0 : so.vtk_snapshots;
+  const int vtk_total = opt.vtk_dir.empty() ? 0 : so.vtk_snapshots;
   std::optional<ParaViewSeries> vtk;
-  if (vtk_total > 0) vtk.emplace(opt.output_dir + "/vtk");
+  if (vtk_total > 0) {
+    vtk.emplace(opt.vtk_dir);
+    r.pvd_path = opt.vtk_dir + "/" + ParaViewSeries::collection_name;
+  }
   auto write_snapshot = [&]() {
     if (quasi_static_) quasi_static_->sync_bond_loads();
     else s.sync_bond_loads();
@@ -703,7 +686,6 @@ DemBendingResult ThreePointBending::run(const RunOptions& opt) {
   evaluate(r);
   if (quasi_static_ && so.unload_after_loading) unload_quasi_static(r);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!opt.output_dir.empty()) write_outputs(r, opt.output_dir);
   return r;
 }
 

@@ -74,7 +74,6 @@ class ThreePointBending {
   void check_travel(double indenter_displacement, double deflection) const;
   /// Eq. 6-7 on the recorded curve.
   void evaluate(DemBendingResult& r) const;
-  void write_outputs(const DemBendingResult& r, const std::string& dir) const;
   /// The loads on the straw's units (ChainLoad: bond_beam_mapping.h) from the contacts with the
   /// walls accepted by `from_wall`, plus the units' weight if `weight`; without `axial`, the
   /// contacts' axial forces (friction, the slope of a rounded edge) are left out.
@@ -93,7 +92,6 @@ class ThreePointBending {
   double speed_ = 0;
   double baseline_ = 0;
   BeamRigidities beam_;
-  double estimated_cpu_s_ = 0;
   bool chain_ = false;               // every unit one rigid body: the discrete chain applies
   InterfaceSprings chain_springs_;   // its joints (the middle interface's)
   std::vector<int> body_unit_;       // unit of each body
