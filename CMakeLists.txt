@@ -34,6 +34,11 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CMAKE_CXX_FLAGS_RELEASE MATCHES "
 endif()
 
 if(STRAW_SANITIZE)
+  # The sanitised build is CI's (`.ci/run`): -O1, as the sanitizers' documentation advises, and one
+  # translation unit per 8 sources (the headers parsed once per batch). At -O3 one source at a time
+  # it took 15 of CI's 27 minutes; measured: 1 056 CPU-s for the whole tree at -O1 in batches.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
+  set(CMAKE_UNITY_BUILD ON)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
