@@ -14,7 +14,7 @@ if(STRAW_WITH_FEM)
   add_library(straw_fem_dealii MODULE tube/tube_bending.cpp beam/timoshenko_fe.cpp tube/fem_module.cpp)
   DEAL_II_SETUP_TARGET(straw_fem_dealii)
   target_link_libraries(straw_fem_dealii straw_case straw_beam)  # plain signature, as the macro
-  set_target_properties(straw_fem_dealii PROPERTIES CXX_STANDARD 17 INTERFACE_COMPILE_OPTIONS ""
+  set_target_properties(straw_fem_dealii PROPERTIES CXX_STANDARD 17 INTERFACE_COMPILE_OPTIONS "" UNITY_BUILD OFF
                         CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   # deal.II's flags carry -g: without debug info the objects are ~10x smaller and link in seconds;
   # gold (as deal.II itself uses) links the module much faster than bfd.
