@@ -106,15 +106,18 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
   std::vector<double> E_true;
   add_random_specimens(o.specimens, length, rng, ts, E_true);
   ts.tests_of_specimen.resize(o.specimens);
-  struct Plan { double span, speed_mm_min, strain; bool hold; };
-  const std::vector<Plan> plans{{30e-3, 2, 0.5, false}, {60e-3, 20, 0.75, true}, {45e-3, 10, 1.0, false}};
+  // The 45 mm test with a 4 mm nose: two nose diameters tell a contact compliance (it grows as the
+  // nose radius shrinks) from a load-train spring (it does not depend on the nose), as two spans
+  // tell both from shear.
+  struct Plan { double span, speed_mm_min, strain, nose; bool hold; };
+  const std::vector<Plan> plans{{30e-3, 2, 0.5, 8e-3, false}, {60e-3, 20, 0.75, 8e-3, true}, {45e-3, 10, 1.0, 4e-3, false}};
   for (int i = 0; i < o.specimens; ++i) {
     const auto& sp = ts.specimens[i];
     for (const auto& pl : plans) {
       TestInfo t;
       t.specimen = static_cast<std::size_t>(i);
       t.span_m = pl.span;
-      t.indenter_diameter_m = 8e-3;
+      t.indenter_diameter_m = pl.nose;
       t.speed_m_per_s = pl.speed_mm_min * 1e-3 / 60;
       t.protocol = pl.hold ? "load-hold-unload" : "load-unload";
       t.id = sp.id + "_L" + std::to_string(static_cast<int>(std::lround(pl.span * 1e3)));

@@ -370,20 +370,43 @@ class LoadTrainCompliance : public Mechanism {
   double upper_ = 1e-3;
 };
 
-// Local indentation: delta_c = h (D/D_ref) [(F/F_ref)(E_ref/E)(D_ref/D)^2]^n, i.e. the power law
-// delta_c = lambda D (F/(E D^2))^n of a contact whose stiffness scales with E and the section
-// (Hertz: n = 2/3 for a point contact; flattening of a ring: n near 1), written with the
-// indentation h at the reference force F_ref = 10 N, E_ref = 1 GPa, D_ref = 4 mm so that h and n
-// are nearly independent in the fit.
+// Local indentation: delta_c = h (D/D_ref) [(F/F_ref)(E_ref/E)(D_ref/D)^2]^n x nose-and-support
+// factor, i.e. the power law delta_c = lambda D (F/(E D^2))^n of a contact whose stiffness scales
+// with E and the section (Hertz: n = 2/3 for a point contact; flattening of a ring: n near 1),
+// written with the indentation h at the reference force F_ref = 10 N, E_ref = 1 GPa, D_ref = 4 mm
+// so that h and n are nearly independent in the fit.  The contacts: the nose carries F, each
+// support F/2, and the midspan drops by the support's indentation, so delta_c = d_nose(F) +
+// d_support(F/2), nose weight 1/(1 + 2^-n).  Each contact's size goes with the relative curvature
+// 1/R* = 2/D_contact + 2/D of the steel cylinder and the straw.
 constexpr double kIndentFref = 10.0, kIndentEref = 1e9, kIndentDref = 4e-3;
+// The contact diameter at which h is defined (nose and supports); a diameter not recorded is taken as it.
+constexpr double kIndentContactDref = 8e-3;
+
+// Contact factor of one steel cylinder of diameter Dc on a straw of depth D, relative to Dc = 8 mm:
+// Hertz, delta ~ R*^(-1/3) at n = 2/3 (Johnson 1985, Eq. 4.23); a line contact's (n = 1) approach
+// depends on the radius only logarithmically (Johnson 1985, Sec. 4.3): R*^-(1-n) between them.
+double contact_radius_factor(double contact_diameter, double depth, double n) {
+  const double dc = contact_diameter > 0 ? contact_diameter : kIndentContactDref;
+  return std::pow((1 / dc + 1 / depth) / (1 / kIndentContactDref + 1 / depth), 1 - n);
+}
 
 class LocalIndentation : public Mechanism {
  public:
   std::string id() const override { return "local_indentation"; }
   std::string form() const override {
-    return "power law in force, delta_c = h (D/D_ref) [(F/F_ref)(E_ref/E)(D_ref/D)^2]^n, "
-           "F_ref = 10 N, E_ref = 1 GPa, D_ref = 4 mm, exponent n in [0.5, 1.1] (Hertz 2/3, ring "
-           "flattening near 1)";
+    return "power law in force, delta_c = h (D/D_ref) [(F/F_ref)(E_ref/E)(D_ref/D)^2]^n [w g(D_nose) + "
+           "(1 - w) g(D_support)], F_ref = 10 N, E_ref = 1 GPa, D_ref = 4 mm, exponent n in [0.5, 1.1] "
+           "(Hertz 2/3, ring flattening near 1); nose weight w = 1/(1 + 2^-n) (supports at F/2), "
+           "g(Dc) = [(1/Dc + 1/D)/(1/8 mm + 1/D)]^(1-n) (Hertz R*^(-1/3) at n = 2/3, none at n = 1; "
+           "a diameter not recorded taken as 8 mm)";
+  }
+  void configure(const Series& s) override {
+    nose_.clear();
+    support_.clear();
+    for (const auto& t : s.tests) {
+      nose_.push_back(t.indenter_diameter_m);
+      support_.push_back(t.support_diameter_m);
+    }
   }
   std::vector<ParameterSpec> parameters() const override {
     return {{"indentation_at_reference_mm", Transform::log_bounded, 1e3, 1.0, 1e-7, 2e-3,
@@ -411,18 +434,30 @@ class LocalIndentation : public Mechanism {
                      "force-dependent contact compliance has no signature of its own (any "
                      "curvature of the loading curve could be geometry, damage or nonlinear "
                      "elasticity); test a specimen at a second span or with a second nose diameter"};
-    return {true, "identified by a force-dependent compliance that does not scale with the span (" +
-                      std::to_string(spans) + " specimens at several spans, " +
-                      std::to_string(noses) + " nose diameters)"};
+    std::string st = "identified by a force-dependent compliance that does not scale with the span (" +
+                     std::to_string(spans) + " specimens at several spans, " + std::to_string(noses) +
+                     " nose diameters)";
+    if (noses < 2)
+      st += "; with one nose diameter it is told from a load train that stiffens with force only by "
+            "its scaling with each specimen's E and D (weak): test with a second nose diameter (the "
+            "contact compliance changes with the nose radius, a load train's does not)";
+    return {true, st};
   }
   bool in_series() const override { return true; }
   double series_displacement(double F, const TestContext& c, const double* p) const override {
     if (F <= 0) return 0;
+    const double n = p[1];
     const double q = F / kIndentFref * kIndentEref / c.E * std::pow(kIndentDref / c.depth, 2);
-    return p[0] * c.depth / kIndentDref * std::pow(q, p[1]);
+    const double w = 1 / (1 + std::pow(2.0, -n));
+    const double nose = c.test < nose_.size() ? nose_[c.test] : 0.0;
+    const double support = c.test < support_.size() ? support_[c.test] : 0.0;
+    const double contacts = w * contact_radius_factor(nose, c.depth, n) +
+                            (1 - w) * contact_radius_factor(support, c.depth, n);
+    return p[0] * c.depth / kIndentDref * std::pow(q, n) * contacts;
   }
 
  private:
+  std::vector<double> nose_, support_;  // per test (m; 0: not recorded)
   // h / delta_c at the series' median peak force (to place the starts).
   static double ref_factor(const SeriesScale& sc, double n) {
     const double q = sc.f_max / kIndentFref * kIndentEref / sc.E * std::pow(kIndentDref / sc.depth, 2);
@@ -711,8 +746,33 @@ class Damage : public Mechanism {
     st.max_strain = std::max(st.max_strain, midspan_surface_strain(delta, c.depth, c.span));
   }
 
- private:
+ protected:
   double eps_ = 0.01;
+};
+
+// The same secant damage with an exponential law d = 1 - exp(-(eps_max - eps_0)/eps_d): the
+// stiffness loss starts with a finite slope at the threshold (exponential softening of continuum
+// damage, Mazars 1986), where the Gaussian form starts flat; a kinked onset fitted with the Gaussian
+// pulls its onset strain to 0 or leaves it undetermined.
+class DamageExponential : public Damage {
+ public:
+  std::string id() const override { return "damage_exponential"; }
+  std::string physics() const override { return "damage"; }
+  std::string form() const override {
+    return "secant softening with a threshold, d = 1 - exp(-(eps_max - eps_0)/eps_d), unloading and "
+           "reloading linear to the origin";
+  }
+  std::string left_out() const override {
+    return "damage of the tissue (cracking, cell-wall buckling) beyond a threshold strain: a permanent "
+           "loss of stiffness d = 1 - exp(-(eps_max - eps_0)/eps_d) driven by the largest surface strain "
+           "reached";
+  }
+  std::vector<std::vector<double>> starts(const Series&) const override {
+    return {{0.3 * eps_, 5.0 * eps_}, {0.6 * eps_, 1.0 * eps_}};
+  }
+  double factor(double, const State& st, const TestContext&, const double* p) const override {
+    return std::exp(-std::max(0.0, st.max_strain - p[0]) / p[1]);  // 1 - d
+  }
 };
 
 }  // namespace
@@ -721,7 +781,7 @@ const std::vector<std::string>& mechanism_ids() {
   static const std::vector<std::string> ids{
       "shear_deformation", "shear_deformation_one_G", "local_indentation",
       "load_train_compliance", "seating_toe", "support_friction", "support_friction_stick", "viscoelasticity",
-      "large_deflection", "damage"};
+      "large_deflection", "damage", "damage_exponential"};
   return ids;
 }
 
@@ -736,6 +796,7 @@ std::unique_ptr<Mechanism> make_mechanism(const std::string& id) {
   if (id == "shear_deformation") return std::make_unique<ShearDeformation>();
   if (id == "shear_deformation_one_G") return std::make_unique<ShearDeformationOneG>();
   if (id == "local_indentation") return std::make_unique<LocalIndentation>();
+  if (id == "damage_exponential") return std::make_unique<DamageExponential>();
   if (id == "load_train_compliance") return std::make_unique<LoadTrainCompliance>();
   if (id == "seating_toe") return std::make_unique<SeatingToe>();
   if (id == "support_friction") return std::make_unique<SupportFriction>();

@@ -105,6 +105,45 @@ TEST(Model, LoadTrainAndIndentationAreInSeries) {
   }
 }
 
+// The contact compliance depends on the nose, a load train does not: two noses on the same
+// history.  Hertz for a steel cylinder of diameter Dc on the straw: delta ~ F^(2/3) R*^(-1/3),
+// 1/R* = 2/Dc + 2/D; the nose carries F, each support F/2 (the midspan drops by the support's
+// indentation).  At n = 1 (line contact) the nose radius does not enter.
+TEST(Model, IndentationDependsOnTheNoseALoadTrainDoesNot) {
+  Series s = make_series({ramp(1e-3, 30), ramp(1e-3, 30)});
+  s.tests[0].indenter_diameter_m = 8e-3;
+  s.tests[1].indenter_diameter_m = 3e-3;
+  for (auto& t : s.tests) t.support_diameter_m = 10e-3;
+  const double Cb = beam::bending_compliance(50e-3, E, annulus_second_moment(4.34e-3, 0.42e-3));
+  const double D = 4.34e-3, h = 0.05e-3;
+  SeriesModel lt(s, std::make_shared<ClosedFormBeam>(), {"load_train_compliance"});
+  const auto Flt = lt.predict(theta_of(lt, E, {0.1 * Cb}));
+  EXPECT_DOUBLE_EQ(Flt[0].back(), Flt[1].back());
+  for (double n : {2.0 / 3.0, 1.0}) {
+    SeriesModel in(s, std::make_shared<ClosedFormBeam>(), {"local_indentation"});
+    const auto F = in.predict(theta_of(in, E, {h, n}));
+    // Relative curvature of each contact against the 8 mm reference.
+    auto hertz = [&](double Dc, double force) {
+      const double rel = std::pow((2 / Dc + 2 / D) / (2 / 8e-3 + 2 / D), 1 - n);
+      return rel * std::pow(force, n);
+    };
+    for (std::size_t j = 0; j < 2; ++j)
+      for (std::size_t i = 5; i < F[j].size(); i += 6) {
+        const double f = F[j][i];
+        const double q = f / 10.0 * 1e9 / E * std::pow(4e-3 / D, 2);
+        const double w = 1 / (1 + std::pow(2.0, -n));
+        const double contacts = (w * hertz(s.tests[j].indenter_diameter_m, f) + (1 - w) * hertz(10e-3, f)) / std::pow(f, n);
+        const double u = Cb * f + h * D / 4e-3 * std::pow(q, n) * contacts;
+        EXPECT_NEAR(u, s.tests[j].recording.displacement_m[i], 1e-12);
+      }
+    if (n < 1) {
+      EXPECT_LT(F[1].back(), F[0].back() * (1 - 1e-3));  // the smaller nose indents more
+    } else {
+      EXPECT_NEAR(F[1].back(), F[0].back(), 1e-12);
+    }
+  }
+}
+
 TEST(Model, FrictionStiffensLoadingAndSoftensUnloading) {
   auto u = ramp(1e-3, 200);
   const auto down = ramp(0.2e-3, 200, 1e-3);
