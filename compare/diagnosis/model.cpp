@@ -370,6 +370,52 @@ class LoadTrainCompliance : public Mechanism {
   double upper_ = 1e-3;
 };
 
+// A load train that stiffens with force (seating joints, a Hertzian seat in the fixture):
+// x_c = c F_r (F/F_r)^n, n in [0.5, 1] (Hertz 2/3 .. linear), c the secant compliance at the
+// series' median peak force F_r (c and n then nearly independent in the fit).  Like the linear
+// spring it does not depend on the specimen, the span or the nose.
+class LoadTrainPower : public Mechanism {
+ public:
+  std::string id() const override { return "load_train_compliance_power"; }
+  std::string physics() const override { return "load_train_compliance"; }
+  std::string form() const override {
+    return "a spring stiffening with force in series, x = c F_r (F/F_r)^n, F_r the median peak force, "
+           "n in [0.5, 1] (Hertz 2/3 .. linear)";
+  }
+  void configure(const Series& s) override {
+    const SeriesScale sc = scale_of(s);
+    upper_ = std::max(1e-12, sc.compliance);
+    f_ref_ = std::max(1e-3, sc.f_max);
+  }
+  std::vector<ParameterSpec> parameters() const override {
+    return {{"compliance_at_peak_force_mm_per_N", Transform::bounded, 1e3, 1.0, 0.0, upper_,
+             "positive and below the whole measured compliance at the shortest span"},
+            {"load_train_exponent", Transform::bounded, 1.0, 1.0, 0.5, 1.0,
+             "a Hertzian seat 2/3, a linear spring 1"}};
+  }
+  std::string left_out() const override {
+    return "the compliance of the machine and load train in series with the specimen, stiffening "
+           "with force (seating joints and fixtures)";
+  }
+  std::string signature() const override {
+    return "one extra compliance, the same for every specimen, span and nose, falling with force";
+  }
+  std::vector<std::vector<double>> starts(const Series&) const override {
+    return {{0.03 * upper_, 0.8}, {0.08 * upper_, 2.0 / 3.0}};
+  }
+  Identifiability identifiability(const Series& s) const override {
+    return LoadTrainCompliance().identifiability(s);
+  }
+  bool in_series() const override { return true; }
+  double series_displacement(double F, const TestContext&, const double* p) const override {
+    if (F <= 0) return 0;
+    return p[0] * f_ref_ * std::pow(F / f_ref_, p[1]);
+  }
+
+ private:
+  double upper_ = 1e-3, f_ref_ = 1;
+};
+
 // Local indentation: delta_c = h (D/D_ref) [(F/F_ref)(E_ref/E)(D_ref/D)^2]^n x nose-and-support
 // factor, i.e. the power law delta_c = lambda D (F/(E D^2))^n of a contact whose stiffness scales
 // with E and the section (Hertz: n = 2/3 for a point contact; flattening of a ring: n near 1),
@@ -780,7 +826,7 @@ class DamageExponential : public Damage {
 const std::vector<std::string>& mechanism_ids() {
   static const std::vector<std::string> ids{
       "shear_deformation", "shear_deformation_one_G", "local_indentation",
-      "load_train_compliance", "seating_toe", "support_friction", "support_friction_stick", "viscoelasticity",
+      "load_train_compliance", "load_train_compliance_power", "seating_toe", "support_friction", "support_friction_stick", "viscoelasticity",
       "large_deflection", "damage", "damage_exponential"};
   return ids;
 }
@@ -796,6 +842,7 @@ std::unique_ptr<Mechanism> make_mechanism(const std::string& id) {
   if (id == "shear_deformation") return std::make_unique<ShearDeformation>();
   if (id == "shear_deformation_one_G") return std::make_unique<ShearDeformationOneG>();
   if (id == "local_indentation") return std::make_unique<LocalIndentation>();
+  if (id == "load_train_compliance_power") return std::make_unique<LoadTrainPower>();
   if (id == "damage_exponential") return std::make_unique<DamageExponential>();
   if (id == "load_train_compliance") return std::make_unique<LoadTrainCompliance>();
   if (id == "seating_toe") return std::make_unique<SeatingToe>();
