@@ -182,6 +182,7 @@ std::string table1_moduli_name(const DemBendingCase& c);
 double straw_steel_hertz_radius_m(const DemBendingCase& c);  // the one the straw-steel law uses
 double unit_outer_radius_m(const DemBendingCase& c);         // ring radius + sphere radius (the clump's reach)
 double unit_height_m(const DemBendingCase& c);
+double support_edge_radius_m(const DemBendingCase& c);   // rounding of the supports' inner edges (the straw's contact)
 int unit_count(const DemBendingCase& c);
 int spheres_per_ring(const DemBendingCase& c);
 

@@ -25,6 +25,8 @@ DemStraw::DemStraw(const std::string& case_path)
 
 DemStraw::~DemStraw() = default;
 
+double DemStraw::support_contact_diameter_m() const { return 2 * dem::support_edge_radius_m(*base_); }
+
 EngineCurve DemStraw::run(const Series& s, std::size_t test, double E_Pa, const DemPhysics& p, double travel_m) const {
   const TestInfo& t = s.tests[test];
   return run(t.span_m, t.indenter_diameter_m, s.specimens[t.specimen].section, E_Pa, p, travel_m);
@@ -36,6 +38,8 @@ EngineCurve DemStraw::run(double span_m, double indenter_diameter_m, const Secti
   dem::DemBendingCase c = dem::with_straw_steel_friction(*base_, p.friction, 0.0);
   c = dem::with_topology(c, "axis");
   c = dem::with_straw_contact_shear_modulus(c, p.contact_G_Pa > 0 ? p.contact_G_Pa : kStiffContact_Pa);
+  // The straw's surface curvature at its steel contacts is the tube's (D/2), not the sphere's.
+  c = dem::with_straw_steel_hertz_radius(c, section.depth_m / 2);
   c.rig.span_m = span_m;
   if (indenter_diameter_m > 0) c.rig.indenter_diameter_m = indenter_diameter_m;
   // Eq. 7 of the engine's own reading (not used here: the diagnosis reads the curve).

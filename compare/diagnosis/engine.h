@@ -2,7 +2,9 @@
 // quasi-static route of dem/ run per test, through its public contract (dem/bending_run.h)
 // only, with the named physics switched on inside the engine:
 //   shear deformation   the bonds' shear stiffness set for G = E / (E/G) (bond_parameters_for_beam),
-//   local indentation   the straw's contact shear modulus of the Hertz straw-steel contacts,
+//   local indentation   the straw's contact shear modulus of the Hertz straw-steel contacts, their
+//                       curvature the specimen's outer surface (Hertz radius D/2, not the 1 mm
+//                       sphere's: the sphere size is the discretisation, the tube is the straw),
 //   support friction    the straw-steel static friction of the Hertz-Mindlin contacts.
 // The straw is the case's (units, spheres, contacts) in the axis topology, one bond per unit pair,
 // so that bending and shear rigidity map independently: the contact topology's inclined bonds tie
@@ -63,6 +65,9 @@ class DemStraw {
   /// The same for a span, an indenter diameter and a section (the generator's own geometry).
   EngineCurve run(double span_m, double indenter_diameter_m, const Section& section, double E_Pa,
                   const DemPhysics& p, double travel_m) const;
+  /// Diameter of the rig's support contacts (twice the rounding of the supports' inner edges),
+  /// written as the series' support_diameter_mm by the engine-truth generator.
+  double support_contact_diameter_m() const;
   long runs() const { return runs_; }
   double seconds() const { return micros_ * 1e-6; }
   const std::string& case_path() const { return path_; }

@@ -106,11 +106,12 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
   std::vector<double> E_true;
   add_random_specimens(o.specimens, length, rng, ts, E_true);
   ts.tests_of_specimen.resize(o.specimens);
-  // The 45 mm test with a 4 mm nose: two nose diameters tell a contact compliance (it grows as the
-  // nose radius shrinks) from a load-train spring (it does not depend on the nose), as two spans
-  // tell both from shear.
+  // The 30 mm test again with a 4 mm nose: on one specimen at one span, only the nose differs,
+  // which tells a contact compliance (it grows as the nose radius shrinks) from a load-train
+  // spring (it does not depend on the nose), as the three spans tell both from shear.
   struct Plan { double span, speed_mm_min, strain, nose; bool hold; };
-  const std::vector<Plan> plans{{30e-3, 2, 0.5, 8e-3, false}, {60e-3, 20, 0.75, 8e-3, true}, {45e-3, 10, 1.0, 4e-3, false}};
+  const std::vector<Plan> plans{{30e-3, 2, 0.5, 8e-3, false}, {60e-3, 20, 0.75, 8e-3, true},
+                                {45e-3, 10, 1.0, 8e-3, false}, {30e-3, 5, 0.5, 4e-3, false}};
   for (int i = 0; i < o.specimens; ++i) {
     const auto& sp = ts.specimens[i];
     for (const auto& pl : plans) {
@@ -120,7 +121,8 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
       t.indenter_diameter_m = pl.nose;
       t.speed_m_per_s = pl.speed_mm_min * 1e-3 / 60;
       t.protocol = pl.hold ? "load-hold-unload" : "load-unload";
-      t.id = sp.id + "_L" + std::to_string(static_cast<int>(std::lround(pl.span * 1e3)));
+      t.id = sp.id + "_L" + std::to_string(static_cast<int>(std::lround(pl.span * 1e3))) + "_N" +
+             std::to_string(static_cast<int>(std::lround(pl.nose * 1e3)));
       t.file = t.id + ".csv";
       const double peak = pl.strain * eps_max * pl.span * pl.span / (6 * sp.section.depth_m);
       std::vector<Waypoint> path{{peak}};
@@ -165,6 +167,13 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
     const double loss = 0.03 + 0.07 * m;  // stiffness loss at the largest strain
     tr.a = loss / (eps_max / tr.eps0 - 1);
     params = {{"a", tr.a}, {"eps0", tr.eps0}, {"loss_at_max_strain", loss}};
+  }
+
+  // Every class: the rig's support contacts as recorded (the rounded inner edges the straw rests
+  // on, from the DEM case when there is one; otherwise not recorded).
+  if (!o.dem_case.empty()) {
+    const double support = DemStraw(o.dem_case).support_contact_diameter_m();
+    for (auto& t : ts.tests) t.support_diameter_m = support;
   }
 
   // DEM classes: a load-unload run per test with the physics on and one with it off.

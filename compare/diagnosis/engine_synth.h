@@ -19,8 +19,8 @@
 // discretisation, not a physics left out).
 // Design (every class): per specimen, in run order, 30 mm load-unload at 2 mm/min, 60 mm
 // load-hold(30 s)-unload at 20 mm/min, 45 mm load-unload at 10 mm/min, to surface strains of
-// 0.75, 1.1 and 1.5 %: three speeds, a hold, unloading, three spans; an 8 mm nose at 30 and 60 mm,
-// a 4 mm nose at 45 mm (two nose diameters: contact compliance against a load-train spring).
+// 0.75, 1.1 and 1.5 % with an 8 mm nose, then 30 mm load-unload at 5 mm/min with a 4 mm nose:
+// four speeds, a hold, unloading, three spans, two noses (contact compliance against a load train).
 #pragma once
 
 #include <string>

@@ -493,7 +493,7 @@ class LocalIndentation : public Mechanism {
   double series_displacement(double F, const TestContext& c, const double* p) const override {
     if (F <= 0) return 0;
     const double n = p[1];
-    const double q = F / kIndentFref * kIndentEref / c.E * std::pow(kIndentDref / c.depth, 2);
+    const double q = F / kIndentFref * kIndentEref / contact_modulus(c.E) * std::pow(kIndentDref / c.depth, 2);
     const double w = 1 / (1 + std::pow(2.0, -n));
     const double nose = c.test < nose_.size() ? nose_[c.test] : 0.0;
     const double support = c.test < support_.size() ? support_[c.test] : 0.0;
@@ -502,6 +502,10 @@ class LocalIndentation : public Mechanism {
     return p[0] * c.depth / kIndentDref * std::pow(q, n) * contacts;
   }
 
+ protected:
+  // The modulus the contact stiffness scales with: the specimen's E here.
+  virtual double contact_modulus(double E) const { return E; }
+
  private:
   std::vector<double> nose_, support_;  // per test (m; 0: not recorded)
   // h / delta_c at the series' median peak force (to place the starts).
@@ -509,6 +513,23 @@ class LocalIndentation : public Mechanism {
     const double q = sc.f_max / kIndentFref * kIndentEref / sc.E * std::pow(kIndentDref / sc.depth, 2);
     return kIndentDref / sc.depth / std::pow(std::max(q, 1e-12), n);
   }
+};
+
+// The same contact with one contact modulus for the series (the wall's transverse stiffness, not
+// each specimen's bending E): delta_c = h (D/D_ref) [(F/F_ref)(D_ref/D)^2]^n x the same nose and
+// support factor (as one G against one E/G for shear).
+class LocalIndentationOneModulus : public LocalIndentation {
+ public:
+  std::string id() const override { return "local_indentation_one_modulus"; }
+  std::string physics() const override { return "local_indentation"; }
+  std::string form() const override {
+    return "power law in force with one contact modulus for the series (not scaling with each "
+           "specimen's E), delta_c = h (D/D_ref) [(F/F_ref)(D_ref/D)^2]^n [w g(D_nose) + (1 - w) "
+           "g(D_support)], as local_indentation";
+  }
+
+ protected:
+  double contact_modulus(double) const override { return kIndentEref; }
 };
 
 class SeatingToe : public Mechanism {
@@ -825,7 +846,7 @@ class DamageExponential : public Damage {
 
 const std::vector<std::string>& mechanism_ids() {
   static const std::vector<std::string> ids{
-      "shear_deformation", "shear_deformation_one_G", "local_indentation",
+      "shear_deformation", "shear_deformation_one_G", "local_indentation", "local_indentation_one_modulus",
       "load_train_compliance", "load_train_compliance_power", "seating_toe", "support_friction", "support_friction_stick", "viscoelasticity",
       "large_deflection", "damage", "damage_exponential"};
   return ids;
@@ -842,6 +863,7 @@ std::unique_ptr<Mechanism> make_mechanism(const std::string& id) {
   if (id == "shear_deformation") return std::make_unique<ShearDeformation>();
   if (id == "shear_deformation_one_G") return std::make_unique<ShearDeformationOneG>();
   if (id == "local_indentation") return std::make_unique<LocalIndentation>();
+  if (id == "local_indentation_one_modulus") return std::make_unique<LocalIndentationOneModulus>();
   if (id == "load_train_compliance_power") return std::make_unique<LoadTrainPower>();
   if (id == "damage_exponential") return std::make_unique<DamageExponential>();
   if (id == "load_train_compliance") return std::make_unique<LoadTrainCompliance>();

@@ -192,6 +192,8 @@ double unit_outer_radius_m(const DemBendingCase& c) {
 }
 
 double unit_height_m(const DemBendingCase& c) { return c.model.unit.height_m; }
+
+double support_edge_radius_m(const DemBendingCase& c) { return c.model.support_edge_radius_m; }
 int unit_count(const DemBendingCase& c) { return c.model.unit.units; }
 int spheres_per_ring(const DemBendingCase& c) { return c.model.unit.spheres_per_ring; }
 
