@@ -6,6 +6,7 @@
 //   EngineTruth.*        the diagnosis names the physics the engines concealed (a small sample)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -110,4 +111,77 @@ TEST(EngineTruth, NamesWhatTheEnginesConcealed) {
   o.classes = {"null", "shear_deformation", "local_indentation", "support_friction"};
   const EvaluationResult r = evaluate(o);
   for (std::size_t c = 0; c < r.classes.size(); ++c) EXPECT_EQ(r.correct[c], r.total[c]) << r.classes[c] << "\n" << r.table();
+}
+
+namespace {
+
+std::vector<std::string> physics_named(const Diagnosis& d) {
+  std::vector<std::string> v;
+  for (const auto& m : d.missing_physics)
+    if (m != "unexplained") v.push_back(m);
+  return v;
+}
+
+bool named(const Diagnosis& d, const std::string& physics) {
+  const auto v = physics_named(d);
+  return std::find(v.begin(), v.end(), physics) != v.end();
+}
+
+Diagnosis diagnose_synth(const SynthSeries& syn, const std::string& name) {
+  const std::string dir = (fs::temp_directory_path() / ("straw_test_nose_" + name)).string();
+  write_series(syn, dir, "plain");
+  const Diagnosis d = diagnose(read_series(dir));
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  return d;
+}
+
+// The series without its tests at the given nose diameter (one nose left).
+SynthSeries without_nose(SynthSeries syn, double nose_m) {
+  Series& s = syn.series;
+  std::vector<TestInfo> kept;
+  for (auto& t : s.tests)
+    if (std::abs(t.indenter_diameter_m - nose_m) > 1e-6) kept.push_back(t);
+  s.tests = kept;
+  for (auto& v : s.tests_of_specimen) v.clear();
+  for (std::size_t j = 0; j < s.tests.size(); ++j) s.tests_of_specimen[s.tests[j].specimen].push_back(j);
+  return syn;
+}
+
+}  // namespace
+
+// A spring stiffening with force in the load train and a contact compliance are, on one nose, the
+// same function of force; the contact's depends on the nose radius (Hertz), the load train's does
+// not.  With the engine-truth design (the 30 mm test repeated with a 4 mm nose) each is named for
+// what it is and not for the other; with the 4 mm tests removed the one named is not named
+// silently: the other is reported competing, or the report says the second nose would tell.
+TEST(EngineTruth, TwoNosesTellIndentationFromLoadTrain) {
+  EngineSynthOptions o;
+  o.dem_case = kDemCase;
+  o.specimens = 4;
+  o.mechanism = "load_train_compliance";
+  o.seed = 814000;  // the first series of the class in `diagnose-evaluate --truth engines --seed 810000`
+  const SynthSeries lt = synthesize_from_engines(o);
+  const Diagnosis d_lt = diagnose_synth(lt, "load_train");
+  EXPECT_TRUE(named(d_lt, "load_train_compliance"));
+  EXPECT_FALSE(named(d_lt, "local_indentation"));
+
+  o.mechanism = "local_indentation";
+  o.seed = 812000;
+  const SynthSeries in = synthesize_from_engines(o);
+  const Diagnosis d_in = diagnose_synth(in, "indentation");
+  EXPECT_TRUE(named(d_in, "local_indentation"));
+  EXPECT_FALSE(named(d_in, "load_train_compliance"));
+
+  const Diagnosis d_one = diagnose_synth(without_nose(lt, 4e-3), "load_train_one_nose");
+  bool says_second_nose = false;
+  for (const auto& [id, st] : d_one.identifiability)
+    if (id == "local_indentation" && st.find("second nose diameter") != std::string::npos) says_second_nose = true;
+  EXPECT_TRUE(says_second_nose);
+  if (named(d_one, "local_indentation")) {
+    bool load_train_competes = false;
+    for (const auto& c : d_one.competing)
+      if (c.alternative.rfind("load_train_compliance", 0) == 0) load_train_competes = true;
+    EXPECT_TRUE(load_train_competes);
+  }
 }
