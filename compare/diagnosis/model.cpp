@@ -429,11 +429,11 @@ constexpr double kIndentFref = 10.0, kIndentEref = 1e9, kIndentDref = 4e-3;
 constexpr double kIndentContactDref = 8e-3;
 
 // Contact factor of one steel cylinder of diameter Dc on a straw of depth D, relative to Dc = 8 mm:
-// Hertz, delta ~ R*^(-1/3) at n = 2/3 (Johnson 1985, Eq. 4.23); a line contact's (n = 1) approach
-// depends on the radius only logarithmically (Johnson 1985, Sec. 4.3): R*^-(1-n) between them.
-double contact_radius_factor(double contact_diameter, double depth, double n) {
+// the nose and the rollers cross the straw, so the contact is a point contact and its approach goes
+// as Hertz's R*^(-1/3) (Johnson 1985, Eq. 4.23) whatever the exponent n of the wall's flattening.
+double contact_radius_factor(double contact_diameter, double depth) {
   const double dc = contact_diameter > 0 ? contact_diameter : kIndentContactDref;
-  return std::pow((1 / dc + 1 / depth) / (1 / kIndentContactDref + 1 / depth), 1 - n);
+  return std::cbrt((1 / dc + 1 / depth) / (1 / kIndentContactDref + 1 / depth));
 }
 
 class LocalIndentation : public Mechanism {
@@ -443,8 +443,8 @@ class LocalIndentation : public Mechanism {
     return "power law in force, delta_c = h (D/D_ref) [(F/F_ref)(E_ref/E)(D_ref/D)^2]^n [w g(D_nose) + "
            "(1 - w) g(D_support)], F_ref = 10 N, E_ref = 1 GPa, D_ref = 4 mm, exponent n in [0.5, 1.1] "
            "(Hertz 2/3, ring flattening near 1); nose weight w = 1/(1 + 2^-n) (supports at F/2), "
-           "g(Dc) = [(1/Dc + 1/D)/(1/8 mm + 1/D)]^(1-n) (Hertz R*^(-1/3) at n = 2/3, none at n = 1; "
-           "a diameter not recorded taken as 8 mm)";
+           "g(Dc) = [(1/Dc + 1/D)/(1/8 mm + 1/D)]^(1/3) (Hertz R*^(-1/3): nose and rollers cross the "
+           "straw, a point contact; a diameter not recorded taken as 8 mm)";
   }
   void configure(const Series& s) override {
     nose_.clear();
@@ -497,8 +497,8 @@ class LocalIndentation : public Mechanism {
     const double w = 1 / (1 + std::pow(2.0, -n));
     const double nose = c.test < nose_.size() ? nose_[c.test] : 0.0;
     const double support = c.test < support_.size() ? support_[c.test] : 0.0;
-    const double contacts = w * contact_radius_factor(nose, c.depth, n) +
-                            (1 - w) * contact_radius_factor(support, c.depth, n);
+    const double contacts = w * contact_radius_factor(nose, c.depth) +
+                            (1 - w) * contact_radius_factor(support, c.depth);
     return p[0] * c.depth / kIndentDref * std::pow(q, n) * contacts;
   }
 

@@ -88,17 +88,19 @@ SynthSeries synthesize(const SynthOptions& o) {
   std::vector<double> E_true;
   add_random_specimens(o.specimens, length, rng, truth_series, E_true);
   truth_series.tests_of_specimen.resize(o.specimens);
-  struct Plan { double span, speed_mm_min, strain; std::string protocol; };
-  const std::vector<Plan> plans{{30e-3, 2, 0.5, "load-unload"},
-                                {50e-3, 20, 0.75, "load-hold-unload"},
-                                {70e-3, 10, 1.0, "cycles"}};
+  // The 50 mm test with a 4 mm nose: two nose diameters tell a contact compliance (it grows as the
+  // nose radius shrinks) from a load train (it does not depend on the nose).
+  struct Plan { double span, speed_mm_min, strain; std::string protocol; double nose; };
+  const std::vector<Plan> plans{{30e-3, 2, 0.5, "load-unload", 8e-3},
+                                {50e-3, 20, 0.75, "load-hold-unload", 4e-3},
+                                {70e-3, 10, 1.0, "cycles", 8e-3}};
   for (int i = 0; i < o.specimens; ++i) {
     const auto& sp = truth_series.specimens[i];
     for (const auto& pl : plans) {
       TestInfo t;
       t.specimen = static_cast<std::size_t>(i);
       t.span_m = pl.span;
-      t.indenter_diameter_m = 8e-3;
+      t.indenter_diameter_m = pl.nose;
       t.support_diameter_m = 10e-3;
       t.speed_m_per_s = pl.speed_mm_min * 1e-3 / 60;
       t.protocol = pl.protocol;

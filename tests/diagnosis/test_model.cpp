@@ -107,8 +107,8 @@ TEST(Model, LoadTrainAndIndentationAreInSeries) {
 
 // The contact compliance depends on the nose, a load train does not: two noses on the same
 // history.  Hertz for a steel cylinder of diameter Dc on the straw: delta ~ F^(2/3) R*^(-1/3),
-// 1/R* = 2/Dc + 2/D; the nose carries F, each support F/2 (the midspan drops by the support's
-// indentation).  At n = 1 (line contact) the nose radius does not enter.
+// 1/R* = 2/Dc + 2/D (the nose crosses the straw: a point contact at any exponent n of the wall's
+// flattening); the nose carries F, each support F/2 (the midspan drops by the support's indentation).
 TEST(Model, IndentationDependsOnTheNoseALoadTrainDoesNot) {
   Series s = make_series({ramp(1e-3, 30), ramp(1e-3, 30)});
   s.tests[0].indenter_diameter_m = 8e-3;
@@ -124,7 +124,7 @@ TEST(Model, IndentationDependsOnTheNoseALoadTrainDoesNot) {
     const auto F = in.predict(theta_of(in, E, {h, n}));
     // Relative curvature of each contact against the 8 mm reference.
     auto hertz = [&](double Dc, double force) {
-      const double rel = std::pow((2 / Dc + 2 / D) / (2 / 8e-3 + 2 / D), 1 - n);
+      const double rel = std::pow((2 / Dc + 2 / D) / (2 / 8e-3 + 2 / D), 1.0 / 3.0);
       return rel * std::pow(force, n);
     };
     for (std::size_t j = 0; j < 2; ++j)
@@ -136,11 +136,7 @@ TEST(Model, IndentationDependsOnTheNoseALoadTrainDoesNot) {
         const double u = Cb * f + h * D / 4e-3 * std::pow(q, n) * contacts;
         EXPECT_NEAR(u, s.tests[j].recording.displacement_m[i], 1e-12);
       }
-    if (n < 1) {
-      EXPECT_LT(F[1].back(), F[0].back() * (1 - 1e-3));  // the smaller nose indents more
-    } else {
-      EXPECT_NEAR(F[1].back(), F[0].back(), 1e-12);
-    }
+    EXPECT_LT(F[1].back(), F[0].back() * (1 - 1e-3));  // the smaller nose indents more
   }
 }
 
