@@ -356,6 +356,33 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
           d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr,
                                  c.delta_bic - d.candidates[best].delta_bic});
       }
+    // One nose diameter: a contact compliance and a load train stiffening with force are told
+    // apart only by the indentation's D (and E) scaling, however the BIC falls; never silently.
+    if ((best_physics == "local_indentation" || best_physics == "load_train_compliance") &&
+        nose_diameters(s) < 2) {
+      const std::string other =
+          best_physics == "local_indentation" ? "load_train_compliance" : "local_indentation";
+      int alt = -1;
+      for (std::size_t k = 0; k < d.candidates.size(); ++k) {
+        const auto& c = d.candidates[k];
+        if (c.step == step && c.significant && make_mechanism(c.id)->physics() == other &&
+            (alt < 0 || c.lr > d.candidates[static_cast<std::size_t>(alt)].lr))
+          alt = static_cast<int>(k);
+      }
+      const bool listed = alt >= 0 && std::any_of(d.competing.begin(), d.competing.end(), [&](const auto& c) {
+        return c.step == step && make_mechanism(c.alternative)->physics() == other;
+      });
+      if (alt >= 0 && !listed) {
+        const auto& c = d.candidates[static_cast<std::size_t>(alt)];
+        d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr,
+                               c.delta_bic - d.candidates[best].delta_bic,
+                               "one nose diameter: a contact compliance and a load train that "
+                               "stiffens with force differ here only by the indentation's scaling "
+                               "with each specimen's D and E; a test with a second nose diameter "
+                               "would separate them (the contact compliance changes with the nose "
+                               "radius, a load train's does not)"});
+      }
+    }
     chosen.push_back(d.candidates[best].id);
     current = std::move(best_fit);
     current_model = std::move(best_model);
@@ -548,11 +575,15 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
     comp.push_back({{"step", c.step}, {"chosen", c.chosen}, {"alternative", c.alternative},
                     {"lr_chosen", c.lr_chosen}, {"lr_alternative", c.lr_alternative},
                     {"delta_bic", c.delta_bic},
-                    {"statement", "the data do not separate " + c.chosen + " from " + c.alternative +
-                                      " (BIC within " + std::to_string(c.delta_bic) +
-                                      " < 10; likelihood ratios " + std::to_string(c.lr_chosen) +
-                                      " and " + std::to_string(c.lr_alternative) +
-                                      "): both are reported"}});
+                    {"statement", c.reason.empty()
+                                      ? "the data do not separate " + c.chosen + " from " + c.alternative +
+                                            " (BIC within " + std::to_string(c.delta_bic) +
+                                            " < 10; likelihood ratios " + std::to_string(c.lr_chosen) +
+                                            " and " + std::to_string(c.lr_alternative) +
+                                            "): both are reported"
+                                      : "the design does not separate " + c.chosen + " from " + c.alternative +
+                                            " (" + c.reason + "; delta BIC " + std::to_string(c.delta_bic) +
+                                            "): both are reported"}});
   j["competing_explanations"] = comp;
   nlohmann::json alt = nlohmann::json::array();
   for (const auto& a : d.alternative_forms)

@@ -71,6 +71,7 @@ struct Diagnosis {
   // step: the data do not separate them (both reported).
   struct Competitor {
     int step; std::string chosen, alternative; double lr_chosen, lr_alternative, delta_bic;
+    std::string reason;  // empty: BIC within 10; else why the design cannot separate them
   };
   std::vector<Competitor> competing;
   // Other significant forms of the chosen physics within 10 in BIC.

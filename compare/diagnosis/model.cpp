@@ -844,6 +844,8 @@ class DamageExponential : public Damage {
 
 }  // namespace
 
+int nose_diameters(const Series& s) { return distinct_indenters(s); }
+
 const std::vector<std::string>& mechanism_ids() {
   static const std::vector<std::string> ids{
       "shear_deformation", "shear_deformation_one_G", "local_indentation", "local_indentation_one_modulus",

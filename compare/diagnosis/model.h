@@ -108,6 +108,8 @@ const std::vector<std::string>& mechanism_ids();
 /// The physics the forms model, in a fixed order (the labels of the evaluation).
 const std::vector<std::string>& physics_ids();
 std::unique_ptr<Mechanism> make_mechanism(const std::string& id);
+/// Distinct nose (indenter) diameters recorded in the series (0.01 mm resolution; 0 = not recorded).
+int nose_diameters(const Series& s);
 
 /// The simulation the user calibrated, as the diagnosis uses it: the linear compliance of a beam.
 /// The closed-form beam (Euler-Bernoulli, Timoshenko with Cowper when G is given) is what exists
