@@ -7,6 +7,7 @@
 //   shear_deformation      DEM straw, bonds' shear stiffness for E/G in [4, 12]
 //   local_indentation      DEM straw, straw-steel Hertz contacts with a contact shear modulus
 //                          log-uniform in a range of a few per cent of the short-span compliance
+//                          (curved as the tube, Hertz radius D/2: engine.h)
 //   support_friction       DEM straw, straw-steel Coulomb friction mu in [0.05, 0.25] (Table 1: 0.8)
 //   load_train_compliance  a stiffening spring c F / (1 + F / 20 N) in series (c: 3-10 % of the
 //                          30 mm compliance)
