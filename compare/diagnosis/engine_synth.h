@@ -7,6 +7,7 @@
 //   shear_deformation      DEM straw, bonds' shear stiffness for E/G in [4, 12]
 //   local_indentation      DEM straw, straw-steel Hertz contacts with a contact shear modulus
 //                          log-uniform in a range of a few per cent of the short-span compliance
+//                          (curved as the tube, Hertz radius D/2: engine.h)
 //   support_friction       DEM straw, straw-steel Coulomb friction mu in [0.05, 0.25] (Table 1: 0.8)
 //   load_train_compliance  a stiffening spring c F / (1 + F / 20 N) in series (c: 3-10 % of the
 //                          30 mm compliance)
@@ -19,7 +20,8 @@
 // discretisation, not a physics left out).
 // Design (every class): per specimen, in run order, 30 mm load-unload at 2 mm/min, 60 mm
 // load-hold(30 s)-unload at 20 mm/min, 45 mm load-unload at 10 mm/min, to surface strains of
-// 0.75, 1.1 and 1.5 %: three speeds, a hold, unloading, three spans; one 8 mm nose.
+// 0.75, 1.1 and 1.5 % with an 8 mm nose, then 30 mm load-unload at 5 mm/min with a 4 mm nose:
+// four speeds, a hold, unloading, three spans, two noses (contact compliance against a load train).
 #pragma once
 
 #include <string>
