@@ -337,7 +337,7 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
           withdraw = true;
           d.withdrawn.push_back({b.id, u.id, diff});
         } else if (diff < 10.0) {
-          d.competing.push_back({step, b.id, u.id, b.lr, u.lr, diff});
+          d.competing.push_back({step, b.id, u.id, b.lr, u.lr, diff, ""});
         }
       }
       if (withdraw) break;
@@ -354,7 +354,7 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
                                          c.delta_bic - d.candidates[best].delta_bic});
         else
           d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr,
-                                 c.delta_bic - d.candidates[best].delta_bic});
+                                 c.delta_bic - d.candidates[best].delta_bic, ""});
       }
     // One nose diameter: a contact compliance and a load train stiffening with force are told
     // apart only by the indentation's D (and E) scaling, however the BIC falls; never silently.
