@@ -8,6 +8,11 @@ include(GoogleTest)
 # straw_add_test(NAME SOURCES a.cpp b.cpp LIBS lib... LABELS quick|slow|agreement)
 function(straw_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  # The sanitised build runs `ctest -L quick` only (.ci/run): executables without a quick test are
+  # not built there.
+  if(STRAW_SANITIZE AND NOT "quick" IN_LIST T_LABELS)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
