@@ -447,17 +447,12 @@ class LocalIndentation : public Mechanism {
            "straw, a point contact; a diameter not recorded taken as 8 mm)";
   }
   void configure(const Series& s) override {
-    nose_.clear();
-    support_.clear();
-    depth_.clear();
     nose_factor_.clear();
     support_factor_.clear();
     for (const auto& t : s.tests) {
-      nose_.push_back(t.indenter_diameter_m);
-      support_.push_back(t.support_diameter_m);
-      // The contacts' radius factors are constants of a test: evaluated once, not per sample.
+      // The contacts' radius factors are constants of a test (its nose, supports and specimen D):
+      // evaluated once, not per sample.
       const double depth = s.specimens[t.specimen].section.depth_m;
-      depth_.push_back(depth);
       nose_factor_.push_back(contact_radius_factor(t.indenter_diameter_m, depth));
       support_factor_.push_back(contact_radius_factor(t.support_diameter_m, depth));
     }
@@ -503,11 +498,9 @@ class LocalIndentation : public Mechanism {
     const double n = p[1];
     const double q = F / kIndentFref * kIndentEref / contact_modulus(c.E) * std::pow(kIndentDref / c.depth, 2);
     const double w = 1 / (1 + std::pow(2.0, -n));
-    const bool cached = c.test < depth_.size() && depth_[c.test] == c.depth;
-    const double nose = c.test < nose_.size() ? nose_[c.test] : 0.0;
-    const double support = c.test < support_.size() ? support_[c.test] : 0.0;
-    const double contacts = w * (cached ? nose_factor_[c.test] : contact_radius_factor(nose, c.depth)) +
-                            (1 - w) * (cached ? support_factor_[c.test] : contact_radius_factor(support, c.depth));
+    const bool known = c.test < nose_factor_.size();  // else no diameters recorded (configure not called)
+    const double contacts = w * (known ? nose_factor_[c.test] : contact_radius_factor(0.0, c.depth)) +
+                            (1 - w) * (known ? support_factor_[c.test] : contact_radius_factor(0.0, c.depth));
     return p[0] * c.depth / kIndentDref * std::pow(q, n) * contacts;
   }
 
@@ -516,8 +509,7 @@ class LocalIndentation : public Mechanism {
   virtual double contact_modulus(double E) const { return E; }
 
  private:
-  std::vector<double> nose_, support_;  // per test (m; 0: not recorded)
-  std::vector<double> depth_, nose_factor_, support_factor_;  // per test: D and contact_radius_factor
+  std::vector<double> nose_factor_, support_factor_;  // per test: contact_radius_factor of nose, supports
   // h / delta_c at the series' median peak force (to place the starts).
   static double ref_factor(const SeriesScale& sc, double n) {
     const double q = sc.f_max / kIndentFref * kIndentEref / sc.E * std::pow(kIndentDref / sc.depth, 2);

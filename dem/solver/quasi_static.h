@@ -12,12 +12,13 @@
 // return mapping, rolling resistance).  Newton's method with the analytic tangent (bond springs;
 // Hertz normal stiffness and the turning of the normal on curved walls; Mindlin stick or the
 // consistent slip tangent; rolling), factorised by LU (friction makes it unsymmetric): LAPACK's
-// band LU for a chain of bodies, Eigen's SparseLU otherwise; a backtracking line search and a bound on the step.  Directions nothing resists
-// (a frictionless straw sliding along a wall) are regularised in the step only, never in the
-// residual.  An increment that does not converge is halved; a bond that reaches its strength inside
-// an increment breaks at the load where it does (the increment is cut there), then the bodies are
-// re-equilibrated at that load before loading goes on.  When halving no longer helps, the run stops
-// with an explanation (loss of equilibrium: snap-through, a breakage cascade, a body left free).
+// band LU for a chain of bodies, Eigen's SparseLU otherwise; a backtracking line search and a bound
+// on the step.  Directions nothing resists (a frictionless straw sliding along a wall) are
+// regularised in the step only, never in the residual.  An increment that does not converge is
+// halved; a bond that reaches its strength inside an increment breaks at the load where it does
+// (the increment is cut there), then the bodies are re-equilibrated at that load before loading
+// goes on.  When halving no longer helps, the run stops with an explanation (loss of equilibrium:
+// snap-through, a breakage cascade, a body left free).
 #pragma once
 
 #include <functional>
