@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -894,7 +895,8 @@ SeriesModel::SeriesModel(const Series& series, std::shared_ptr<const BeamSimulat
     mech_.push_back(make_mechanism(id));
     mech_.back()->configure(series_);
     offsets_.push_back(names_.size());
-    for (const auto& p : mech_.back()->parameters()) names_.push_back(id + "." + p.name);
+    specs_.push_back(mech_.back()->parameters());
+    for (const auto& p : specs_.back()) names_.push_back(id + "." + p.name);
     contact += mech_.back()->maps_contact();
   }
   if (contact > 1) throw std::invalid_argument("two mechanisms map the contact");
@@ -908,7 +910,7 @@ std::size_t SeriesModel::specimen_of_param(std::size_t p) const {
 }
 
 std::vector<double> SeriesModel::physical(const std::vector<double>& theta, std::size_t m) const {
-  const auto specs = mech_[m]->parameters();
+  const auto& specs = specs_[m];
   std::vector<double> p(specs.size());
   for (std::size_t k = 0; k < specs.size(); ++k)
     p[k] = to_physical(specs[k], theta[offsets_[m] + k]);
@@ -989,29 +991,45 @@ std::vector<double> SeriesModel::predict_test(const std::vector<double>& theta, 
     if (!series_part || x <= 0) {
       F = force(delta, dt, st, next);
     } else {
-      // Solve x = delta + series(F(delta)) for delta in [0, x]: safeguarded Newton.
+      // Solve x = delta + series(F(delta)) for delta in [0, x]: safeguarded Newton.  A negative
+      // series compliance (inside a fit only) moves the root above x: the upper bracket is then
+      // widened, but only when a step needs it (a start above x, a step or bisection towards the
+      // bound, a collapsed bracket), so the usual positive compliance costs no extra evaluation and
+      // the iterates are the same as with the bracket widened first.
       double lo = 0, hi = x;
-      {
-        // A negative series compliance (inside a fit only) moves the root above x.
+      bool hi_checked = false;
+      auto widen_hi = [&] {
+        if (hi_checked) return;
         State tmp;
         for (int k = 0; k < 20 && hi + series_disp(force(hi, dt, st, tmp)) - x < 0; ++k) hi *= 2;
-      }
+        hi_checked = true;
+      };
+      if (ratio * x > hi) widen_hi();
       delta = std::clamp(ratio * x, 0.0, hi);
+      bool evaluated_at_delta = false;  // F and next belong to the current delta
       for (int it = 0; it < 50; ++it) {
         F = force(delta, dt, st, next);
+        evaluated_at_delta = true;
         const double g = delta + series_disp(F) - x;
         if (std::abs(g) < 1e-14 + 1e-11 * x) break;
-        if (g < 0) lo = delta; else hi = delta;
+        if (g < 0) lo = delta; else hi = delta, hi_checked = true;
         const double h = 1e-7 * x + 1e-15;
         State tmp;
         const double g2 = delta + h + series_disp(force(delta + h, dt, st, tmp)) - x;
         const double slope = (g2 - g) / h;
-        double nd = slope > 0 ? delta - g / slope : 0.5 * (lo + hi);
-        if (!(nd > lo && nd < hi)) nd = 0.5 * (lo + hi);
+        double nd = slope > 0 ? delta - g / slope : std::numeric_limits<double>::quiet_NaN();
+        if (!(nd > lo && nd < hi)) {
+          widen_hi();
+          if (!(nd > lo && nd < hi)) nd = 0.5 * (lo + hi);
+        }
         delta = nd;
-        if (hi - lo < 1e-15) break;
+        evaluated_at_delta = false;
+        if (hi - lo < 1e-15) {
+          widen_hi();
+          if (hi - lo < 1e-15) break;
+        }
       }
-      F = force(delta, dt, st, next);
+      if (!evaluated_at_delta) F = force(delta, dt, st, next);
       if (x > 0) ratio = delta / x;
     }
     if (i == 0) next.branch_force = 0;  // relaxed under the preload

@@ -165,6 +165,7 @@ class SeriesModel {
   std::vector<std::string> ids_;
   std::vector<std::unique_ptr<Mechanism>> mech_;
   std::vector<std::size_t> offsets_;
+  std::vector<std::vector<ParameterSpec>> specs_;  // each mechanism's parameters() (asked per prediction)
   std::vector<std::string> names_;
 };
 
