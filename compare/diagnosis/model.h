@@ -9,7 +9,8 @@
 //       k from the beam simulation (Euler-Bernoulli, Eq. 6; Timoshenko when shear is on)
 //       factors: large deflection, support friction, damage; extra force: viscoelastic branch
 //
-// Equations are cited where they are coded (model.cpp).  SI units throughout.
+// Equations are cited where they are coded: each form in the file of its physics under mechanisms/
+// (the catalogue in mechanisms/registry.cpp).  SI units throughout.
 #pragma once
 
 #include <memory>
@@ -175,7 +176,7 @@ double to_physical(const ParameterSpec& p, double internal);
 double physical_derivative(const ParameterSpec& p, double internal);
 /// Whether an internal value sits on a bound of its range (within 0.1 % of the transformed range).
 bool on_bound(const ParameterSpec& p, double internal);
-/// Theory of the deflected beam on its supports (large deflection; model.cpp has the derivation):
+/// Theory of the deflected beam on its supports (large deflection; mechanisms/large_deflection.cpp has the derivation):
 /// force / (Euler-Bernoulli force 48 EI x / L^3) at crosshead deflection x for rollers of radius
 /// r_s, section half-depth c, span L; tabulated in x / L up to q_max.
 struct ElasticaTable {

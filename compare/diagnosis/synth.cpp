@@ -144,7 +144,7 @@ SynthSeries synthesize(const SynthOptions& o) {
     if (id == "load_train_compliance") p = {(0.03 + 0.07 * m) * C30};
     if (id == "local_indentation") {
       // 3-10 % of the 30 mm compliance at 8 N with the Hertz exponent 2/3, as the indentation at
-      // the form's reference force (model.cpp: F_ref 10 N, E_ref 1 GPa, D_ref 4 mm).
+      // the form's reference force (mechanisms/local_indentation.cpp: F_ref 10 N, E_ref 1 GPa, D_ref 4 mm).
       const double F = 8.0, q = F / (2e9 * median.depth_m * median.depth_m);
       const double lambda = (0.03 + 0.07 * m) * C30 * F / (median.depth_m * std::cbrt(q * q));
       const double qref = 10.0 / (1e9 * 4e-3 * 4e-3);

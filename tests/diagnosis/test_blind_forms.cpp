@@ -1,5 +1,5 @@
 // An independent blind check: series written from functional forms that are NOT the catalogue's
-// (model.cpp), with the design each physics needs, and the same load-cell realism as the synthetic
+// (compare/diagnosis/mechanisms/), with the design each physics needs, and the same load-cell realism as the synthetic
 // generator (preload, AR(1) noise, quantisation).  The forward model here is its own code:
 //   shear      one G for the series, thin-walled shear coefficient 2(1+nu)/(4+3nu) (not Cowper's
 //              for the actual wall), every specimen at three spans
