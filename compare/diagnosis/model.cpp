@@ -108,11 +108,16 @@ std::vector<double> SeriesModel::predict_test(const std::vector<double>& theta, 
     to.delta = delta;
     return c.k * delta * f + extra;
   };
-  auto series_disp = [&](double F) {
-    double s = 0;
+  // The series displacement at F and, when asked, its slope in F (zero where F is cut at 0).
+  auto series_disp = [&](double F, double* dsdF = nullptr) {
+    double s = 0, slope = 0;
     const double Fp = std::max(0.0, F);
-    for (std::size_t m = 0; m < mech_.size(); ++m)
-      s += mech_[m]->series_displacement(Fp, c, p[m].data());
+    for (std::size_t m = 0; m < mech_.size(); ++m) {
+      double sm = 0;
+      s += mech_[m]->series_displacement(Fp, c, p[m].data(), dsdF ? &sm : nullptr);
+      slope += sm;
+    }
+    if (dsdF) *dsdF = F > 0 ? slope : 0.0;
     return s;
   };
 
@@ -148,13 +153,15 @@ std::vector<double> SeriesModel::predict_test(const std::vector<double>& theta, 
       for (int it = 0; it < 50; ++it) {
         F = force(delta, dt, st, next);
         evaluated_at_delta = true;
-        const double g = delta + series_disp(F) - x;
+        double dsdF = 0;
+        const double g = delta + series_disp(F, &dsdF) - x;
         if (std::abs(g) < 1e-14 + 1e-11 * x) break;
         if (g < 0) lo = delta; else hi = delta, hi_checked = true;
+        // g'(delta) = 1 + s'(F) dF/ddelta: the series slope analytic, the beam's by a forward
+        // difference (the mechanisms code no tangent of their force).
         const double h = 1e-7 * x + 1e-15;
         State tmp;
-        const double g2 = delta + h + series_disp(force(delta + h, dt, st, tmp)) - x;
-        const double slope = (g2 - g) / h;
+        const double slope = 1 + dsdF * (force(delta + h, dt, st, tmp) - F) / h;
         double nd = slope > 0 ? delta - g / slope : std::numeric_limits<double>::quiet_NaN();
         if (!(nd > lo && nd < hi)) {
           widen_hi();

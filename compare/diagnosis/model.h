@@ -89,7 +89,11 @@ class Mechanism {
   virtual bool maps_contact() const { return false; }
   virtual double contact(double x, const double* /*p*/) const { return x > 0 ? x : 0.0; }
   virtual bool in_series() const { return false; }
-  virtual double series_displacement(double /*F*/, const TestContext&, const double* /*p*/) const {
+  /// The displacement in series with the beam at force F (>= 0); when `dsdF` is given, also its
+  /// slope d(displacement)/dF there (the series solve's Newton step).
+  virtual double series_displacement(double /*F*/, const TestContext&, const double* /*p*/,
+                                     double* dsdF = nullptr) const {
+    if (dsdF) *dsdF = 0;
     return 0;
   }
   virtual double shear_modulus(double /*E*/, const double* /*p*/) const { return 0; }  // 0: none

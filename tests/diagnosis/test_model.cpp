@@ -105,6 +105,36 @@ TEST(Model, LoadTrainAndIndentationAreInSeries) {
   }
 }
 
+// The series solve's Newton step takes each series form's slope d(displacement)/dF from the form
+// itself: it must be the derivative of the displacement the form returns (central differences).
+TEST(Model, SeriesFormsGiveTheSlopeOfTheirDisplacement) {
+  const Series s = make_series({ramp(1e-3, 30)});
+  TestContext c;
+  c.depth = s.specimens[0].section.depth_m;
+  c.span = s.tests[0].span_m;
+  c.E = E;
+  int forms = 0;
+  for (const auto& id : mechanism_ids()) {
+    auto m = make_mechanism(id);
+    if (!m->in_series()) continue;
+    ++forms;
+    m->configure(s);
+    for (const auto& start : m->starts(s))
+      for (double F : {0.05, 0.7, 3.0, 12.0}) {
+        double slope = -1;
+        const double d = m->series_displacement(F, c, start.data(), &slope);
+        EXPECT_EQ(d, m->series_displacement(F, c, start.data())) << id;
+        const double h = 1e-6 * F;
+        const double fd = (m->series_displacement(F + h, c, start.data()) -
+                           m->series_displacement(F - h, c, start.data())) / (2 * h);
+        EXPECT_NEAR(slope, fd, 1e-6 * std::abs(fd) + 1e-18) << id << " at F = " << F << " N";
+        EXPECT_GT(slope, 0) << id;
+      }
+    EXPECT_EQ(m->series_displacement(0.0, c, m->starts(s)[0].data()), 0.0) << id;
+  }
+  EXPECT_GE(forms, 4);  // linear and power-law load train, the two indentation forms
+}
+
 // The contact compliance depends on the nose, a load train does not: two noses on the same
 // history.  Hertz for a steel cylinder of diameter Dc on the straw: delta ~ F^(2/3) R*^(-1/3),
 // 1/R* = 2/Dc + 2/D (the nose crosses the straw: a point contact at any exponent n of the wall's

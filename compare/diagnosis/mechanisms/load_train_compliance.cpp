@@ -37,7 +37,8 @@ class LoadTrainCompliance : public Mechanism {
     return {true, "identified by a constant (span- and specimen-independent) extra compliance"};
   }
   bool in_series() const override { return true; }
-  double series_displacement(double F, const TestContext&, const double* p) const override {
+  double series_displacement(double F, const TestContext&, const double* p, double* dsdF) const override {
+    if (dsdF) *dsdF = p[0];
     return p[0] * F;  // linear spring in series
   }
 
@@ -82,9 +83,11 @@ class LoadTrainPower : public Mechanism {
     return LoadTrainCompliance().identifiability(s);
   }
   bool in_series() const override { return true; }
-  double series_displacement(double F, const TestContext&, const double* p) const override {
-    if (F <= 0) return 0;
-    return p[0] * f_ref_ * std::pow(F / f_ref_, p[1]);
+  double series_displacement(double F, const TestContext&, const double* p, double* dsdF) const override {
+    if (F <= 0) return dsdF ? *dsdF = 0 : 0;
+    const double s = p[0] * f_ref_ * std::pow(F / f_ref_, p[1]);
+    if (dsdF) *dsdF = p[1] * s / F;
+    return s;
   }
 
  private:

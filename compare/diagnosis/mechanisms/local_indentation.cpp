@@ -87,15 +87,17 @@ class LocalIndentation : public Mechanism {
     return {true, st};
   }
   bool in_series() const override { return true; }
-  double series_displacement(double F, const TestContext& c, const double* p) const override {
-    if (F <= 0) return 0;
+  double series_displacement(double F, const TestContext& c, const double* p, double* dsdF) const override {
+    if (F <= 0) return dsdF ? *dsdF = 0 : 0;
     const double n = p[1];
     const double q = F / kIndentFref * kIndentEref / contact_modulus(c.E) * std::pow(kIndentDref / c.depth, 2);
-    const double w = 1 / (1 + std::pow(2.0, -n));
+    const double w = 1 / (1 + std::exp2(-n));
     const bool known = c.test < nose_factor_.size();  // else no diameters recorded (configure not called)
     const double contacts = w * (known ? nose_factor_[c.test] : contact_radius_factor(0.0, c.depth)) +
                             (1 - w) * (known ? support_factor_[c.test] : contact_radius_factor(0.0, c.depth));
-    return p[0] * c.depth / kIndentDref * std::pow(q, n) * contacts;
+    const double s = p[0] * c.depth / kIndentDref * std::pow(q, n) * contacts;
+    if (dsdF) *dsdF = n * s / F;
+    return s;
   }
 
  protected:
