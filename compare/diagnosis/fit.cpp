@@ -166,6 +166,69 @@ FitResult evaluate_model(const SeriesModel& model, const std::vector<double>& th
   return r;
 }
 
+namespace {
+
+// Mechanism parameters fitted in a bounded transform (their indices in theta).
+std::vector<std::size_t> bounded_parameters(const SeriesModel& model) {
+  std::vector<std::size_t> bounded;
+  for (std::size_t m = 0; m < model.mechanisms().size(); ++m) {
+    const auto specs = model.mechanism(m).parameters();
+    for (std::size_t k = 0; k < specs.size(); ++k)
+      if (specs[k].transform == Transform::bounded || specs[k].transform == Transform::log_bounded)
+        bounded.push_back(model.mechanism_offset(m) + k);
+  }
+  return bounded;
+}
+
+// The iterations of gsl_multifit_nlinear_driver (multifit_nlinear/driver.c), with a bound check: a
+// fit that drives a bounded parameter far onto its bound (logistic fraction below 1e-4 of the
+// range) is stopped there, since such a fit is not named anyway (diagnose.cpp); this saves the many
+// iterations of an LM step chasing a saturated logistic.  Returns the GSL status (success when
+// stopped on a bound, `stopped_on_bound` then set).
+int iterate_to_convergence(gsl_multifit_nlinear_workspace* w, const std::vector<std::size_t>& bounded,
+                           const FitOptions& options, bool& stopped_on_bound) {
+  stopped_on_bound = false;
+  int status = GSL_SUCCESS, info = 0;
+  std::size_t iter = 0;
+  do {
+    status = gsl_multifit_nlinear_iterate(w);
+    if (status == GSL_ENOPROG && iter == 0) return GSL_EMAXITER;
+    ++iter;
+    status = gsl_multifit_nlinear_test(1e-7, 1e-8, 1e-10, &info, w);
+    const gsl_vector* xc = gsl_multifit_nlinear_position(w);
+    if (status == GSL_CONTINUE && options.stop_on_bound && iter >= 3)
+      for (std::size_t k : bounded)
+        if (std::abs(gsl_vector_get(xc, k)) > 9.2) stopped_on_bound = true;
+    if (stopped_on_bound) return GSL_SUCCESS;
+  } while (status == GSL_CONTINUE && iter < static_cast<std::size_t>(options.max_iterations));
+  // As the driver: converged to machine precision counts as success.
+  if (status == GSL_ETOLF || status == GSL_ETOLX || status == GSL_ETOLG) status = GSL_SUCCESS;
+  if (status == GSL_CONTINUE) status = GSL_EMAXITER;
+  return status;
+}
+
+// Covariance: (J^T J)^-1 s^2, inflated by the AR(1) factor (1+rho)/(1-rho) (median over tests):
+// the curves are densely sampled, so neighbouring residuals are not independent.
+void fill_covariance(gsl_multifit_nlinear_workspace* w, std::size_t np, FitResult& r) {
+  gsl_matrix* J = gsl_multifit_nlinear_jac(w);
+  gsl_matrix* cov = gsl_matrix_alloc(np, np);
+  if (gsl_multifit_nlinear_covar(J, 1e-10, cov) == GSL_SUCCESS) {
+    std::vector<double> infl;
+    for (const auto& a : r.noise) infl.push_back(a.inflation());
+    std::nth_element(infl.begin(), infl.begin() + infl.size() / 2, infl.end());
+    const double s2 = r.rss / std::max(1.0, static_cast<double>(r.n_points - np)) *
+                      infl[infl.size() / 2];
+    r.covariance.resize(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+    for (std::size_t a = 0; a < np; ++a)
+      for (std::size_t b = 0; b < np; ++b)
+        r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
+            gsl_matrix_get(cov, a, b) * s2;
+  }
+  gsl_matrix_free(cov);
+}
+
+}  // namespace
+
 FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
                     const FitOptions& options) {
   const Series& s = model.series();
@@ -198,48 +261,14 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   std::call_once(once, [] { gsl_set_error_handler_off(); });
   FitResult r;
   r.mechanisms = model.mechanisms();
-  // Mechanism parameters fitted in a bounded transform: a fit that drives one of them far onto
-  // its bound (logistic fraction below 1e-4 of the range) is stopped there, since such a fit is
-  // not named anyway (diagnose.cpp); this saves the many iterations of an LM step chasing a
-  // saturated logistic.
-  std::vector<std::size_t> bounded;
-  for (std::size_t m = 0; m < model.mechanisms().size(); ++m) {
-    const auto specs = model.mechanism(m).parameters();
-    for (std::size_t k = 0; k < specs.size(); ++k)
-      if (specs[k].transform == Transform::bounded || specs[k].transform == Transform::log_bounded)
-        bounded.push_back(model.mechanism_offset(m) + k);
-  }
   int status = gsl_multifit_nlinear_init(x0, &fdf, w);
-  int info = 0;
   bool stopped_on_bound = false;
-  // The loop of gsl_multifit_nlinear_driver (multifit_nlinear/driver.c), with the bound check.
-  if (status == GSL_SUCCESS) {
-    std::size_t iter = 0;
-    do {
-      status = gsl_multifit_nlinear_iterate(w);
-      if (status == GSL_ENOPROG && iter == 0) {
-        status = GSL_EMAXITER;
-        break;
-      }
-      ++iter;
-      status = gsl_multifit_nlinear_test(1e-7, 1e-8, 1e-10, &info, w);
-      const gsl_vector* xc = gsl_multifit_nlinear_position(w);
-      if (status == GSL_CONTINUE && options.stop_on_bound && iter >= 3)
-        for (std::size_t k : bounded)
-          if (std::abs(gsl_vector_get(xc, k)) > 9.2) stopped_on_bound = true;
-      if (stopped_on_bound) break;
-    } while (status == GSL_CONTINUE && iter < static_cast<std::size_t>(options.max_iterations));
-    // As the driver: converged to machine precision counts as success.
-    if (status == GSL_ETOLF || status == GSL_ETOLX || status == GSL_ETOLG) status = GSL_SUCCESS;
-    if (status == GSL_CONTINUE && !stopped_on_bound) status = GSL_EMAXITER;
-  }
+  if (status == GSL_SUCCESS) status = iterate_to_convergence(w, bounded_parameters(model), options, stopped_on_bound);
   r.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
-  r.converged = status == GSL_SUCCESS || stopped_on_bound;
+  r.converged = status == GSL_SUCCESS;
   r.status = stopped_on_bound ? "stopped: a parameter on a bound of its range"
              : status == GSL_SUCCESS ? "converged" : gsl_strerror(status);
-  if (stopped_on_bound) status = GSL_SUCCESS;
-  const gsl_vector* xb = gsl_multifit_nlinear_position(w);
-  r.theta = to_vec(xb);
+  r.theta = to_vec(gsl_multifit_nlinear_position(w));
   bool finite = true;
   for (double v : r.theta) finite = finite && std::isfinite(v);
   if (!finite) {
@@ -248,24 +277,7 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
     r.status = "diverged (non-finite parameters); kept the start";
   }
   fill_statistics(model, r);
-
-  // Covariance: (J^T J)^-1 s^2, inflated by the AR(1) factor (1+rho)/(1-rho) (median over tests):
-  // the curves are densely sampled, so neighbouring residuals are not independent.
-  gsl_matrix* J = gsl_multifit_nlinear_jac(w);
-  gsl_matrix* cov = gsl_matrix_alloc(np, np);
-  if (gsl_multifit_nlinear_covar(J, 1e-10, cov) == GSL_SUCCESS) {
-    std::vector<double> infl;
-    for (const auto& a : r.noise) infl.push_back(a.inflation());
-    std::nth_element(infl.begin(), infl.begin() + infl.size() / 2, infl.end());
-    const double s2 = r.rss / std::max(1.0, static_cast<double>(r.n_points - np)) *
-                      infl[infl.size() / 2];
-    r.covariance.resize(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
-    for (std::size_t a = 0; a < np; ++a)
-      for (std::size_t b = 0; b < np; ++b)
-        r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
-            gsl_matrix_get(cov, a, b) * s2;
-  }
-  gsl_matrix_free(cov);
+  fill_covariance(w, np, r);
   gsl_vector_free(x0);
   gsl_multifit_nlinear_free(w);
   return r;

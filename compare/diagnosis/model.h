@@ -165,6 +165,11 @@ class SeriesModel {
   const BeamSimulation& beam() const { return *beam_; }
 
  private:
+  /// Test j's constants (section, E, the beam's stiffness, the friction slip length) at theta;
+  /// p = the mechanisms' physical parameters.
+  TestContext context_of(const std::vector<double>& theta, std::size_t j,
+                         const std::vector<std::vector<double>>& p) const;
+
   const Series& series_;
   std::shared_ptr<const BeamSimulation> beam_;
   std::vector<std::string> ids_;
