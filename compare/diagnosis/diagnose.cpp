@@ -161,273 +161,336 @@ FitResult fit_with(const Series& s, const std::vector<std::string>& ids,
   return best;
 }
 
-}  // namespace
+// Forward selection over the catalogue for one series: the current model, the forms chosen so far
+// and the diagnosis being filled in.  Each step fits the trials (compute), judges every trial
+// against the current model and records the alternatives (decide); nothing here writes files.
+class ForwardSelection {
+ public:
+  ForwardSelection(const Series& s, const DiagnoseOptions& o, Diagnosis& d) : s_(s), o_(o), d_(d) {}
+  void fit_baseline();
+  void sort_by_design();
+  /// One step of the selection; false when nothing (more) is named.
+  bool step(int step);
+  void judge_final_model();
 
-Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Diagnosis d;
-  auto beam = std::make_shared<const ClosedFormBeam>();
-  std::vector<std::string> candidates = o.candidates.empty() ? mechanism_ids() : o.candidates;
+ private:
+  std::vector<std::string> trials_of_step(int step) const;
+  void fit_trials(const std::vector<std::string>& trial, std::vector<FitResult>& fits,
+                  std::vector<std::unique_ptr<SeriesModel>>& models) const;
+  CandidateTest judge(int step, const std::string& id, bool testable, const SeriesModel& m,
+                      const FitResult& r);
+  void check_separable(const SeriesModel& m, const FitResult& r, CandidateTest& c) const;
+  bool check_ranges(const SeriesModel& m, const FitResult& r, CandidateTest& c) const;
+  bool withdrawn_for_untestable(int step, std::size_t best);
+  void record_competitors(int step, std::size_t best);
+  void record_nose_ambiguity(int step, std::size_t best);
 
-  auto base_model = std::make_unique<SeriesModel>(s, beam, std::vector<std::string>{});
-  d.before = fit_model(*base_model, baseline_start(*base_model), o.fit);
+  const Series& s_;
+  const DiagnoseOptions& o_;
+  Diagnosis& d_;
+  std::shared_ptr<const ClosedFormBeam> beam_ = std::make_shared<const ClosedFormBeam>();
+  std::vector<std::string> candidates_, testable_, untestable_;
+  std::map<std::string, std::string> statement_of_;
+  std::size_t n_physics_ = 1;
+  FitResult current_;
+  std::unique_ptr<SeriesModel> current_model_;
+  std::vector<std::string> chosen_;
+};
 
-  std::vector<std::string> testable, untestable;
-  std::map<std::string, std::string> statement_of;
-  for (const auto& id : candidates) {
-    const auto idf = make_mechanism(id)->identifiability(s);
-    d.identifiability.push_back({id, idf.statement});
-    statement_of[id] = idf.statement;
-    if (idf.testable) testable.push_back(id);
+void ForwardSelection::fit_baseline() {
+  candidates_ = o_.candidates.empty() ? mechanism_ids() : o_.candidates;
+  current_model_ = std::make_unique<SeriesModel>(s_, beam_, std::vector<std::string>{});
+  d_.before = fit_model(*current_model_, baseline_start(*current_model_), o_.fit);
+  current_ = d_.before;
+}
+
+// Which candidates the design can show (the rest are fitted at step 1 for information only).
+void ForwardSelection::sort_by_design() {
+  for (const auto& id : candidates_) {
+    const auto idf = make_mechanism(id)->identifiability(s_);
+    d_.identifiability.push_back({id, idf.statement});
+    statement_of_[id] = idf.statement;
+    if (idf.testable) testable_.push_back(id);
     else {
-      untestable.push_back(id);
+      untestable_.push_back(id);
       CandidateTest c;
       c.id = id;
       c.testable = false;
       c.note = idf.statement;
-      d.candidates.push_back(c);
+      d_.candidates.push_back(c);
     }
   }
-
   // Bonferroni over the physics tested (two forms of one physics are one question).
   std::set<std::string> physics_tested;
-  for (const auto& id : candidates) physics_tested.insert(make_mechanism(id)->physics());
-  const std::size_t n_physics = std::max<std::size_t>(1, physics_tested.size());
-  FitResult current = d.before;
-  std::unique_ptr<SeriesModel> current_model = std::move(base_model);
-  std::vector<std::string> chosen;
-  const double N = static_cast<double>(d.before.n_points);
-  for (int step = 1; step <= o.max_mechanisms; ++step) {
-    int best = -1;
-    FitResult best_fit;
-    std::unique_ptr<SeriesModel> best_model;
-    std::vector<std::string> trial;
-    for (const auto& id : testable) {
-      if (std::find(chosen.begin(), chosen.end(), id) != chosen.end()) continue;
-      // One form per physics in a model (the two shear forms are alternatives, not additions).
-      const std::string ph = make_mechanism(id)->physics();
-      if (std::any_of(chosen.begin(), chosen.end(),
-                      [&](const std::string& c) { return make_mechanism(c)->physics() == ph; }))
-        continue;
-      // After the first step only mechanisms that improved the baseline on their own are tried
-      // again (keeps the search linear in the catalogue).
-      if (step > 1 && o.prune_after_first_step && std::none_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateTest& c) {
-            // ... including those refused at step 1 (on a bound, undetermined): with another
-            // mechanism missing, the model error inflates the uncertainties and pulls parameters
-            // to bounds; once that mechanism is in, they may be determined.
-            return c.step == 1 && c.id == id && (c.significant || c.improves);
-          }))
-        continue;
-      trial.push_back(id);
-    }
-    // At the first step the mechanisms the design cannot show are fitted too, for information:
-    // never named, but when one of them explains the data as well as (or better than) the best
-    // testable mechanism, that one is not named silently (competing, or withdrawn).
-    const std::size_t n_testable_trials = trial.size();
-    if (step == 1 && o.fit_untestable)
-      for (const auto& id : untestable) trial.push_back(id);
-    // The fits of one step are independent: run them on `threads` workers, results by index so
-    // that the selection below is the same whatever the thread count.
-    std::vector<FitResult> fits(trial.size());
-    std::vector<std::unique_ptr<SeriesModel>> models(trial.size());
-    {
-      std::atomic<std::size_t> next{0};
-      auto work = [&] {
-        for (std::size_t k; (k = next++) < trial.size();) {
-          auto ids = chosen;
-          ids.push_back(trial[k]);
-          fits[k] = fit_with(s, ids, current.theta, *current_model, beam, o.fit, models[k]);
-        }
-      };
-      const unsigned nt = std::max(1u, std::min<unsigned>(o.threads, static_cast<unsigned>(trial.size())));
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
-      work();
-      for (auto& t : pool) t.join();
-    }
-    for (std::size_t k = 0; k < trial.size(); ++k) {
-      const std::string& id = trial[k];
-      auto ids = chosen;
-      ids.push_back(id);
-      std::unique_ptr<SeriesModel> m = std::move(models[k]);
-      FitResult r = std::move(fits[k]);
-      CandidateTest c;
-      c.step = step;
-      c.id = id;
-      c.extra_parameters = static_cast<int>(m->size() - current_model->size());
-      c.lr = 2.0 * (r.loglik - current.loglik);
-      const double df = c.extra_parameters;
-      const double scale = step == 1 ? o.thresholds.lr_scale : o.thresholds.lr_scale_next;
-      c.p_value = c.lr > 0 ? gsl_cdf_chisq_Q(c.lr / scale, df) : 1.0;
-      c.threshold = scale *
-                    gsl_cdf_chisq_Qinv(o.thresholds.alpha / static_cast<double>(n_physics), df);
-      c.delta_bic = r.bic - current.bic;
-      c.rmse_N = r.rmse;
-      c.significant = c.lr > c.threshold && c.delta_bic < 0 && r.rmse < current.rmse;
-      const bool improves = c.significant;
-      c.improves = improves;
-      bool inside_range = true;  // every parameter off its bounds and physical
-      // A parameter that is a linear combination of the others is not identified by this series.
-      if (r.covariance.size() > 0) {
-        const std::size_t off = m->mechanism_offset(ids.size() - 1);
-        for (std::size_t a = off; a < m->size(); ++a)
-          for (std::size_t b = 0; b < m->size(); ++b) {
-            if (a == b) continue;
-            const double ca = r.covariance(a, a), cb = r.covariance(b, b);
-            const double corr = ca > 0 && cb > 0 ? r.covariance(a, b) / std::sqrt(ca * cb) : 0;
-            if (std::abs(corr) > 0.999) {
-              c.note = "parameter " + m->names()[a] + " is not separable from " + m->names()[b] +
-                       " (correlation " + std::to_string(corr) + ")";
-              c.significant = false;
-            }
-          }
-      } else {
-        c.note = "covariance not available (singular fit)";
-      }
-      {
-        // Physical parameters only (parameter_check): on a bound or unphysical -> not named at
-        // this step; within one sd of a bound or undetermined -> judged again in the final model
-        // (with a second mechanism still missing, its model error inflates the uncertainties).
-        bool hard = false;
-        const std::string refusal = parameter_check(*m, r, ids.size() - 1, s, hard);
-        inside_range = !hard;
-        if (!refusal.empty()) {
-          if (hard) {
-            c.refusal = refusal;
-            if (c.significant) c.refused = true;
-            c.significant = false;
-            c.note += (c.note.empty() ? "" : "; ") + std::string("not named: ") + refusal;
-          } else {
-            c.note += (c.note.empty() ? "" : "; ") +
-                      std::string("provisional (judged again in the final model): ") + refusal;
-          }
-        }
-      }
-      if (c.lr < 0) c.note += (c.note.empty() ? "" : "; ") +
-                              std::string("the fit from the starts tried ended below the current model");
-      if (!r.converged) c.note += (c.note.empty() ? "" : "; ") + std::string("fit: ") + r.status;
-      if (k >= n_testable_trials) {
-        c.testable = false;
-        // For the comparison with the testable ones: it improves the fit with physical values
-        // (its parameters may well be collinear with E: that is why the design cannot show it).
-        d.untestable_fits.push_back({c.id, c.lr, c.delta_bic, improves && inside_range, statement_of[c.id]});
-        c.significant = false;
-        c.note = "fitted for information only (the design cannot show it): " + statement_of[c.id] +
-                 (c.note.empty() ? "" : "; " + c.note);
-      }
-      d.candidates.push_back(c);
-      if (c.significant && (best < 0 || r.bic < best_fit.bic)) {
-        best = static_cast<int>(d.candidates.size() - 1);
-        best_fit = std::move(r);
-        best_model = std::move(m);
-      }
-    }
-    if (best < 0) break;
-    if (step == 1) {
-      // A mechanism the design cannot show that fits clearly better (BIC lower by more than 10)
-      // means the best testable one is not the explanation: nothing is named, the report says
-      // which test would separate them.  Within 10: competing.
-      const CandidateTest& b = d.candidates[best];
-      const std::string bp = make_mechanism(b.id)->physics();
-      bool withdraw = false;
-      for (const auto& u : d.untestable_fits) {
-        if (!u.would_be_significant || make_mechanism(u.id)->physics() == bp) continue;
-        const double diff = u.delta_bic - b.delta_bic;
-        if (diff < -10.0) {
-          withdraw = true;
-          d.withdrawn.push_back({b.id, u.id, diff});
-        } else if (diff < 10.0) {
-          d.competing.push_back({step, b.id, u.id, b.lr, u.lr, diff, ""});
-        }
-      }
-      if (withdraw) break;
-    }
-    // Two explanations whose BIC differ by less than 10 ("very strong" evidence on Kass and
-    // Raftery's scale starts at 10) are both reported: the data do not choose between them.
-    // Another form of the same physics is an alternative form, not a competing physics.
-    const std::string best_physics = make_mechanism(d.candidates[best].id)->physics();
-    for (const auto& c : d.candidates)
-      if (c.step == step && c.significant && c.id != d.candidates[best].id &&
-          c.delta_bic - d.candidates[best].delta_bic < 10.0) {
-        if (make_mechanism(c.id)->physics() == best_physics)
-          d.alternative_forms.push_back({step, d.candidates[best].id, c.id,
-                                         c.delta_bic - d.candidates[best].delta_bic});
-        else
-          d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr,
-                                 c.delta_bic - d.candidates[best].delta_bic, ""});
-      }
-    // One nose diameter: a contact compliance and a load train stiffening with force are told
-    // apart only by the indentation's D (and E) scaling, however the BIC falls; never silently.
-    if ((best_physics == "local_indentation" || best_physics == "load_train_compliance") &&
-        nose_diameters(s) < 2) {
-      const std::string other =
-          best_physics == "local_indentation" ? "load_train_compliance" : "local_indentation";
-      int alt = -1;
-      for (std::size_t k = 0; k < d.candidates.size(); ++k) {
-        const auto& c = d.candidates[k];
-        if (c.step == step && c.significant && make_mechanism(c.id)->physics() == other &&
-            (alt < 0 || c.lr > d.candidates[static_cast<std::size_t>(alt)].lr))
-          alt = static_cast<int>(k);
-      }
-      const bool listed = alt >= 0 && std::any_of(d.competing.begin(), d.competing.end(), [&](const auto& c) {
-        return c.step == step && make_mechanism(c.alternative)->physics() == other;
-      });
-      if (alt >= 0 && !listed) {
-        const auto& c = d.candidates[static_cast<std::size_t>(alt)];
-        d.competing.push_back({step, d.candidates[best].id, c.id, d.candidates[best].lr, c.lr,
-                               c.delta_bic - d.candidates[best].delta_bic,
-                               "one nose diameter: a contact compliance and a load train that "
-                               "stiffens with force differ here only by the indentation's scaling "
-                               "with each specimen's D and E; a test with a second nose diameter "
-                               "would separate them (the contact compliance changes with the nose "
-                               "radius, a load train's does not)"});
-      }
-    }
-    chosen.push_back(d.candidates[best].id);
-    current = std::move(best_fit);
-    current_model = std::move(best_model);
+  for (const auto& id : candidates_) physics_tested.insert(make_mechanism(id)->physics());
+  n_physics_ = std::max<std::size_t>(1, physics_tested.size());
+}
+
+// The testable forms tried at this step (then, at step 1, the untestable ones).
+std::vector<std::string> ForwardSelection::trials_of_step(int step) const {
+  std::vector<std::string> trial;
+  for (const auto& id : testable_) {
+    if (std::find(chosen_.begin(), chosen_.end(), id) != chosen_.end()) continue;
+    // One form per physics in a model (the two shear forms are alternatives, not additions).
+    const std::string ph = make_mechanism(id)->physics();
+    if (std::any_of(chosen_.begin(), chosen_.end(),
+                    [&](const std::string& c) { return make_mechanism(c)->physics() == ph; }))
+      continue;
+    // After the first step only mechanisms that improved the baseline on their own are tried
+    // again (keeps the search linear in the catalogue).
+    if (step > 1 && o_.prune_after_first_step && std::none_of(d_.candidates.begin(), d_.candidates.end(), [&](const CandidateTest& c) {
+          // ... including those refused at step 1 (on a bound, undetermined): with another
+          // mechanism missing, the model error inflates the uncertainties and pulls parameters
+          // to bounds; once that mechanism is in, they may be determined.
+          return c.step == 1 && c.id == id && (c.significant || c.improves);
+        }))
+      continue;
+    trial.push_back(id);
   }
-  // Final model: every named mechanism must have its parameters off their bounds and determined.
-  // Those that are not are removed (reported in `refused`, step 0 = final) and the rest refitted.
-  for (int round = 0; round < 3 && !chosen.empty(); ++round) {
+  return trial;
+}
+
+// The fits of one step are independent: run them on `threads` workers, results by index so that
+// the selection is the same whatever the thread count.
+void ForwardSelection::fit_trials(const std::vector<std::string>& trial, std::vector<FitResult>& fits,
+                                  std::vector<std::unique_ptr<SeriesModel>>& models) const {
+  fits.assign(trial.size(), FitResult{});
+  models.resize(trial.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < trial.size();) {
+      auto ids = chosen_;
+      ids.push_back(trial[k]);
+      fits[k] = fit_with(s_, ids, current_.theta, *current_model_, beam_, o_.fit, models[k]);
+    }
+  };
+  const unsigned nt = std::max(1u, std::min<unsigned>(o_.threads, static_cast<unsigned>(trial.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
+// A parameter that is a linear combination of the others is not identified by this series.
+void ForwardSelection::check_separable(const SeriesModel& m, const FitResult& r, CandidateTest& c) const {
+  if (r.covariance.size() == 0) {
+    c.note = "covariance not available (singular fit)";
+    return;
+  }
+  const std::size_t off = m.mechanism_offset(chosen_.size());
+  for (std::size_t a = off; a < m.size(); ++a)
+    for (std::size_t b = 0; b < m.size(); ++b) {
+      if (a == b) continue;
+      const double ca = r.covariance(a, a), cb = r.covariance(b, b);
+      const double corr = ca > 0 && cb > 0 ? r.covariance(a, b) / std::sqrt(ca * cb) : 0;
+      if (std::abs(corr) > 0.999) {
+        c.note = "parameter " + m.names()[a] + " is not separable from " + m.names()[b] +
+                 " (correlation " + std::to_string(corr) + ")";
+        c.significant = false;
+      }
+    }
+}
+
+// Physical parameters only (parameter_check): on a bound or unphysical -> not named at this step;
+// within one sd of a bound or undetermined -> judged again in the final model (with a second
+// mechanism still missing, its model error inflates the uncertainties).  Returns whether every
+// parameter is off its bounds and physical.
+bool ForwardSelection::check_ranges(const SeriesModel& m, const FitResult& r, CandidateTest& c) const {
+  bool hard = false;
+  const std::string refusal = parameter_check(m, r, chosen_.size(), s_, hard);
+  if (!refusal.empty()) {
+    if (hard) {
+      c.refusal = refusal;
+      if (c.significant) c.refused = true;
+      c.significant = false;
+      c.note += (c.note.empty() ? "" : "; ") + std::string("not named: ") + refusal;
+    } else {
+      c.note += (c.note.empty() ? "" : "; ") +
+                std::string("provisional (judged again in the final model): ") + refusal;
+    }
+  }
+  return !hard;
+}
+
+// One trial against the current model: likelihood ratio, BIC and RMSE, then separability and the
+// physical ranges.  An untestable trial is recorded for the comparison with the testable ones.
+CandidateTest ForwardSelection::judge(int step, const std::string& id, bool testable,
+                                      const SeriesModel& m, const FitResult& r) {
+  CandidateTest c;
+  c.step = step;
+  c.id = id;
+  c.extra_parameters = static_cast<int>(m.size() - current_model_->size());
+  c.lr = 2.0 * (r.loglik - current_.loglik);
+  const double df = c.extra_parameters;
+  const double scale = step == 1 ? o_.thresholds.lr_scale : o_.thresholds.lr_scale_next;
+  c.p_value = c.lr > 0 ? gsl_cdf_chisq_Q(c.lr / scale, df) : 1.0;
+  c.threshold = scale *
+                gsl_cdf_chisq_Qinv(o_.thresholds.alpha / static_cast<double>(n_physics_), df);
+  c.delta_bic = r.bic - current_.bic;
+  c.rmse_N = r.rmse;
+  c.significant = c.lr > c.threshold && c.delta_bic < 0 && r.rmse < current_.rmse;
+  c.improves = c.significant;
+  check_separable(m, r, c);
+  const bool inside_range = check_ranges(m, r, c);  // every parameter off its bounds and physical
+  if (c.lr < 0) c.note += (c.note.empty() ? "" : "; ") +
+                          std::string("the fit from the starts tried ended below the current model");
+  if (!r.converged) c.note += (c.note.empty() ? "" : "; ") + std::string("fit: ") + r.status;
+  if (!testable) {
+    c.testable = false;
+    // For the comparison with the testable ones: it improves the fit with physical values
+    // (its parameters may well be collinear with E: that is why the design cannot show it).
+    d_.untestable_fits.push_back({c.id, c.lr, c.delta_bic, c.improves && inside_range, statement_of_[c.id]});
+    c.significant = false;
+    c.note = "fitted for information only (the design cannot show it): " + statement_of_[c.id] +
+             (c.note.empty() ? "" : "; " + c.note);
+  }
+  return c;
+}
+
+// A mechanism the design cannot show that fits clearly better (BIC lower by more than 10) means
+// the best testable one is not the explanation: nothing is named, the report says which test
+// would separate them.  Within 10: competing.
+bool ForwardSelection::withdrawn_for_untestable(int step, std::size_t best) {
+  const CandidateTest& b = d_.candidates[best];
+  const std::string bp = make_mechanism(b.id)->physics();
+  bool withdraw = false;
+  for (const auto& u : d_.untestable_fits) {
+    if (!u.would_be_significant || make_mechanism(u.id)->physics() == bp) continue;
+    const double diff = u.delta_bic - b.delta_bic;
+    if (diff < -10.0) {
+      withdraw = true;
+      d_.withdrawn.push_back({b.id, u.id, diff});
+    } else if (diff < 10.0) {
+      d_.competing.push_back({step, b.id, u.id, b.lr, u.lr, diff, ""});
+    }
+  }
+  return withdraw;
+}
+
+// Two explanations whose BIC differ by less than 10 ("very strong" evidence on Kass and Raftery's
+// scale starts at 10) are both reported: the data do not choose between them.  Another form of
+// the same physics is an alternative form, not a competing physics.
+void ForwardSelection::record_competitors(int step, std::size_t best) {
+  const std::string best_physics = make_mechanism(d_.candidates[best].id)->physics();
+  for (const auto& c : d_.candidates)
+    if (c.step == step && c.significant && c.id != d_.candidates[best].id &&
+        c.delta_bic - d_.candidates[best].delta_bic < 10.0) {
+      if (make_mechanism(c.id)->physics() == best_physics)
+        d_.alternative_forms.push_back({step, d_.candidates[best].id, c.id,
+                                        c.delta_bic - d_.candidates[best].delta_bic});
+      else
+        d_.competing.push_back({step, d_.candidates[best].id, c.id, d_.candidates[best].lr, c.lr,
+                                c.delta_bic - d_.candidates[best].delta_bic, ""});
+    }
+}
+
+// One nose diameter: a contact compliance and a load train stiffening with force are told apart
+// only by the indentation's D (and E) scaling, however the BIC falls; never silently.
+void ForwardSelection::record_nose_ambiguity(int step, std::size_t best) {
+  const std::string best_physics = make_mechanism(d_.candidates[best].id)->physics();
+  if (!((best_physics == "local_indentation" || best_physics == "load_train_compliance") &&
+        nose_diameters(s_) < 2))
+    return;
+  const std::string other =
+      best_physics == "local_indentation" ? "load_train_compliance" : "local_indentation";
+  int alt = -1;
+  for (std::size_t k = 0; k < d_.candidates.size(); ++k) {
+    const auto& c = d_.candidates[k];
+    if (c.step == step && c.significant && make_mechanism(c.id)->physics() == other &&
+        (alt < 0 || c.lr > d_.candidates[static_cast<std::size_t>(alt)].lr))
+      alt = static_cast<int>(k);
+  }
+  const bool listed = alt >= 0 && std::any_of(d_.competing.begin(), d_.competing.end(), [&](const auto& c) {
+    return c.step == step && make_mechanism(c.alternative)->physics() == other;
+  });
+  if (alt >= 0 && !listed) {
+    const auto& c = d_.candidates[static_cast<std::size_t>(alt)];
+    d_.competing.push_back({step, d_.candidates[best].id, c.id, d_.candidates[best].lr, c.lr,
+                            c.delta_bic - d_.candidates[best].delta_bic,
+                            "one nose diameter: a contact compliance and a load train that "
+                            "stiffens with force differ here only by the indentation's scaling "
+                            "with each specimen's D and E; a test with a second nose diameter "
+                            "would separate them (the contact compliance changes with the nose "
+                            "radius, a load train's does not)"});
+  }
+}
+
+bool ForwardSelection::step(int step) {
+  std::vector<std::string> trial = trials_of_step(step);
+  // At the first step the mechanisms the design cannot show are fitted too, for information:
+  // never named, but when one of them explains the data as well as (or better than) the best
+  // testable mechanism, that one is not named silently (competing, or withdrawn).
+  const std::size_t n_testable_trials = trial.size();
+  if (step == 1 && o_.fit_untestable)
+    for (const auto& id : untestable_) trial.push_back(id);
+  std::vector<FitResult> fits;
+  std::vector<std::unique_ptr<SeriesModel>> models;
+  fit_trials(trial, fits, models);
+  int best = -1;
+  FitResult best_fit;
+  std::unique_ptr<SeriesModel> best_model;
+  for (std::size_t k = 0; k < trial.size(); ++k) {
+    std::unique_ptr<SeriesModel> m = std::move(models[k]);
+    FitResult r = std::move(fits[k]);
+    d_.candidates.push_back(judge(step, trial[k], k < n_testable_trials, *m, r));
+    if (d_.candidates.back().significant && (best < 0 || r.bic < best_fit.bic)) {
+      best = static_cast<int>(d_.candidates.size() - 1);
+      best_fit = std::move(r);
+      best_model = std::move(m);
+    }
+  }
+  if (best < 0) return false;
+  const auto b = static_cast<std::size_t>(best);
+  if (step == 1 && withdrawn_for_untestable(step, b)) return false;
+  record_competitors(step, b);
+  record_nose_ambiguity(step, b);
+  chosen_.push_back(d_.candidates[b].id);
+  current_ = std::move(best_fit);
+  current_model_ = std::move(best_model);
+  return true;
+}
+
+// Final model: every named mechanism must have its parameters off their bounds and determined.
+// Those that are not are removed (reported in `refused`, step 0 = final) and the rest refitted.
+void ForwardSelection::judge_final_model() {
+  for (int round = 0; round < 3 && !chosen_.empty(); ++round) {
     std::vector<std::string> keep;
-    for (std::size_t m = 0; m < chosen.size(); ++m) {
+    for (std::size_t m = 0; m < chosen_.size(); ++m) {
       bool hard = false;
-      const std::string why = parameter_check(*current_model, current, m, s, hard);
+      const std::string why = parameter_check(*current_model_, current_, m, s_, hard);
       if (why.empty()) {
-        keep.push_back(chosen[m]);
+        keep.push_back(chosen_[m]);
         continue;
       }
       CandidateTest c;
       c.step = 0;
-      c.id = chosen[m];
+      c.id = chosen_[m];
       c.refused = true;
       c.refusal = "in the final model: " + why;
       c.note = "named at its step, removed in the final model: " + why;
-      d.candidates.push_back(c);
+      d_.candidates.push_back(c);
     }
-    if (keep.size() == chosen.size()) break;
-    auto model = std::make_unique<SeriesModel>(s, beam, keep);
+    if (keep.size() == chosen_.size()) break;
+    auto model = std::make_unique<SeriesModel>(s_, beam_, keep);
     std::vector<double> start(model->size(), 0.0);
     for (std::size_t k = 0; k < model->size(); ++k) {
-      const auto& names = current_model->names();
+      const auto& names = current_model_->names();
       const auto it = std::find(names.begin(), names.end(), model->names()[k]);
-      start[k] = it != names.end() ? current.theta[static_cast<std::size_t>(it - names.begin())] : 0.0;
+      start[k] = it != names.end() ? current_.theta[static_cast<std::size_t>(it - names.begin())] : 0.0;
     }
-    current = keep.empty() ? d.before : fit_model(*model, start, o.fit);
-    current_model = std::move(model);
-    chosen = keep;
+    current_ = keep.empty() ? d_.before : fit_model(*model, start, o_.fit);
+    current_model_ = std::move(model);
+    chosen_ = keep;
   }
-  d.after = current;
-  d.forms = chosen;
-  for (const auto& id : chosen) d.missing_physics.push_back(make_mechanism(id)->physics());
+  d_.after = current_;
+  d_.forms = chosen_;
+  for (const auto& id : chosen_) d_.missing_physics.push_back(make_mechanism(id)->physics());
+}
 
-  // Locate: bins of the baseline residual whose mean is far outside the noise of the final model.
-  std::vector<double> lrv;
-  for (std::size_t j = 0; j < s.tests.size(); ++j) lrv.push_back(long_run_variance(d.after.residual[j]));
-  const auto bins = make_bins(s);
-  const auto zb = bin_z(bins, d.before, lrv);
-  const double zcrit = gsl_cdf_ugaussian_Qinv(0.5 * o.thresholds.alpha / std::max<std::size_t>(1, bins.size()));
+// Locate: bins of the baseline residual whose mean is far outside the noise of the final model.
+void locate_mismatch(const Series& s, const std::vector<Bin>& bins, const std::vector<double>& zb,
+                     double alpha, Diagnosis& d) {
+  const double zcrit = gsl_cdf_ugaussian_Qinv(0.5 * alpha / std::max<std::size_t>(1, bins.size()));
   for (std::size_t b = 0; b < bins.size(); ++b) {
     if (std::abs(zb[b]) < zcrit) continue;
     const auto& bin = bins[b];
@@ -458,18 +521,38 @@ Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
       << ", autocorrelation-robust)";
     mm.description = w.str();
   }
+}
 
-  // Unexplained: structure left in the final residuals.
-  const auto zf = bin_z(bins, d.after, lrv);
+// Unexplained: structure left in the final residuals.
+void judge_structure(const std::vector<Bin>& bins, const std::vector<double>& zf, const Thresholds& t,
+                     Diagnosis& d) {
   double q = 0;
   for (double z : zf) q += z * z;
   d.structure_statistic = q;
   d.structure_bins = static_cast<int>(bins.size());
   d.structure_threshold = bins.empty() ? 0 :
-      o.thresholds.structure_scale * gsl_cdf_chisq_Qinv(o.thresholds.alpha, static_cast<double>(bins.size()));
+      t.structure_scale * gsl_cdf_chisq_Qinv(t.alpha, static_cast<double>(bins.size()));
   d.unexplained = !bins.empty() && q > d.structure_threshold;
   if (d.unexplained) d.missing_physics.push_back("unexplained");
-  (void)N;
+}
+
+}  // namespace
+
+Diagnosis diagnose(const Series& s, const DiagnoseOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Diagnosis d;
+  ForwardSelection selection(s, o, d);
+  selection.fit_baseline();
+  selection.sort_by_design();
+  for (int step = 1; step <= o.max_mechanisms; ++step)
+    if (!selection.step(step)) break;
+  selection.judge_final_model();
+
+  std::vector<double> lrv;  // long-run variance of the final model's residual, per test
+  for (std::size_t j = 0; j < s.tests.size(); ++j) lrv.push_back(long_run_variance(d.after.residual[j]));
+  const auto bins = make_bins(s);
+  locate_mismatch(s, bins, bin_z(bins, d.before, lrv), o.thresholds.alpha, d);
+  judge_structure(bins, bin_z(bins, d.after, lrv), o.thresholds, d);
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return d;
 }
@@ -492,32 +575,8 @@ double sd_of(const FitResult& f, std::size_t k) {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-}  // namespace
-
-nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
-  nlohmann::json j;
-  j["series"] = {{"name", s.name}, {"material", s.material}, {"dir", s.dir},
-                 {"tests", s.tests.size()}, {"specimens", s.specimens.size()}};
-  j["missing_physics"] = d.missing_physics;
-  j["forms"] = d.forms;
-  nlohmann::json mm = nlohmann::json::array();
-  for (const auto& m : d.mismatch)
-    mm.push_back({{"test", m.test}, {"from_mm", m.from_mm}, {"to_mm", m.to_mm},
-                  {"segment", m.segment}, {"description", m.description},
-                  {"mean_residual_N", m.mean_residual_N}, {"z", m.z}});
-  j["mismatch"] = mm;
-  if (d.engine) {
-    j["fit_before"] = fit_json(d.engine->before);
-    j["fit_after"] = fit_json(d.engine->after);
-    j["closed_form_fit_before"] = fit_json(d.before);
-    j["closed_form_fit_after"] = fit_json(d.after);
-  } else {
-    j["fit_before"] = fit_json(d.before);
-    j["fit_after"] = fit_json(d.after);
-  }
-
-  // Parameters of the final model, physical units, with autocorrelation-inflated uncertainty.
-  SeriesModel model(s, std::make_shared<ClosedFormBeam>(), d.after.mechanisms);
+// Parameters of the final model, physical units, with autocorrelation-inflated uncertainty.
+nlohmann::json parameters_json(const Series& s, const Diagnosis& d, const SeriesModel& model) {
   nlohmann::json par;
   nlohmann::json E = nlohmann::json::array();
   for (std::size_t i = 0; i < s.specimens.size(); ++i) {
@@ -553,8 +612,11 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
                                           {"parameters", pj}};
   }
   par["mechanisms"] = mech;
-  j["parameters"] = par;
+  return par;
+}
 
+// The selection: what was named and why, every candidate, the alternatives and refusals.
+void add_selection(nlohmann::json& j, const Diagnosis& d) {
   nlohmann::json expl = nlohmann::json::array();
   for (const auto& id : d.after.mechanisms) {
     auto m = make_mechanism(id);
@@ -613,21 +675,10 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
   nlohmann::json idf = nlohmann::json::object();
   for (const auto& [id, st] : d.identifiability) idf[id] = st;
   j["identifiability"] = idf;
-  j["structure"] = {{"statistic", d.structure_statistic}, {"threshold", d.structure_threshold},
-                    {"bins", d.structure_bins}, {"unexplained", d.unexplained}};
-  nlohmann::json noise = nlohmann::json::array(), ex = nlohmann::json::array();
-  for (std::size_t t = 0; t < s.tests.size(); ++t) {
-    noise.push_back({{"test", s.tests[t].id}, {"rho", d.after.noise[t].rho},
-                     {"innovation_sd_N", d.after.noise[t].sigma}});
-    if (!s.tests[t].excluded_note.empty())
-      ex.push_back({{"test", s.tests[t].id}, {"note", s.tests[t].excluded_note}});
-  }
-  j["noise"] = noise;
-  j["excluded"] = ex;
-  nlohmann::json sk = nlohmann::json::array();
-  for (const auto& t : s.tests)
-    for (const auto& r : t.recording.skipped) sk.push_back({{"file", t.file}, {"line", r.line}, {"reason", r.reason}});
-  j["skipped_rows"] = {{"count", s.skipped_rows()}, {"rows", sk}};
+}
+
+// The simulation re-run with the named mechanisms (the DEM route's fits when it ran).
+nlohmann::json simulation_json(const Diagnosis& d, const SeriesModel& model) {
   if (d.engine) {
     nlohmann::json sim = d.engine->to_json();
     std::string named;
@@ -647,22 +698,69 @@ nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
       sim["note"] = sim["note"].get<std::string>() + buf;
     }
     sim["closed_form"] = {{"engine", model.beam().name()}, {"rerun_with", d.after.mechanisms}, {"rmse_N", d.after.rmse}};
-    j["simulation"] = sim;
-  } else {
-    j["simulation"] = {
-        {"engine", model.beam().name()},
-        {"rerun_with", d.after.mechanisms},
-        {"rmse_N", d.after.rmse},
-        {"note", "the fitted model is the closed-form simulation re-run with the named mechanisms "
-                 "(Timoshenko with the fitted G for shear); [analysis] simulation = \"dem\" re-runs the "
-                 "baseline and the final fit with the DEM straw"}};
+    return sim;
   }
-  j["seconds"] = d.seconds;
+  return {{"engine", model.beam().name()},
+          {"rerun_with", d.after.mechanisms},
+          {"rmse_N", d.after.rmse},
+          {"note", "the fitted model is the closed-form simulation re-run with the named mechanisms "
+                   "(Timoshenko with the fitted G for shear); [analysis] simulation = \"dem\" re-runs the "
+                   "baseline and the final fit with the DEM straw"}};
+}
+
+// The input as analysed: noise per test, exclusions, skipped rows, the tests.
+void add_input(nlohmann::json& j, const Series& s, const Diagnosis& d) {
+  nlohmann::json noise = nlohmann::json::array(), ex = nlohmann::json::array();
+  for (std::size_t t = 0; t < s.tests.size(); ++t) {
+    noise.push_back({{"test", s.tests[t].id}, {"rho", d.after.noise[t].rho},
+                     {"innovation_sd_N", d.after.noise[t].sigma}});
+    if (!s.tests[t].excluded_note.empty())
+      ex.push_back({{"test", s.tests[t].id}, {"note", s.tests[t].excluded_note}});
+  }
+  j["noise"] = noise;
+  j["excluded"] = ex;
+  nlohmann::json sk = nlohmann::json::array();
+  for (const auto& t : s.tests)
+    for (const auto& r : t.recording.skipped) sk.push_back({{"file", t.file}, {"line", r.line}, {"reason", r.reason}});
+  j["skipped_rows"] = {{"count", s.skipped_rows()}, {"rows", sk}};
   nlohmann::json tests = nlohmann::json::array();
   for (const auto& t : s.tests)
     tests.push_back({{"id", t.id}, {"specimen", s.specimens[t.specimen].id}, {"span_mm", t.span_m * 1e3},
                      {"protocol", t.protocol}, {"samples", t.recording.size()}, {"analysed", t.analysed}});
   j["tests"] = tests;
+}
+
+}  // namespace
+
+nlohmann::json diagnosis_json(const Series& s, const Diagnosis& d) {
+  nlohmann::json j;
+  j["series"] = {{"name", s.name}, {"material", s.material}, {"dir", s.dir},
+                 {"tests", s.tests.size()}, {"specimens", s.specimens.size()}};
+  j["missing_physics"] = d.missing_physics;
+  j["forms"] = d.forms;
+  nlohmann::json mm = nlohmann::json::array();
+  for (const auto& m : d.mismatch)
+    mm.push_back({{"test", m.test}, {"from_mm", m.from_mm}, {"to_mm", m.to_mm},
+                  {"segment", m.segment}, {"description", m.description},
+                  {"mean_residual_N", m.mean_residual_N}, {"z", m.z}});
+  j["mismatch"] = mm;
+  if (d.engine) {
+    j["fit_before"] = fit_json(d.engine->before);
+    j["fit_after"] = fit_json(d.engine->after);
+    j["closed_form_fit_before"] = fit_json(d.before);
+    j["closed_form_fit_after"] = fit_json(d.after);
+  } else {
+    j["fit_before"] = fit_json(d.before);
+    j["fit_after"] = fit_json(d.after);
+  }
+  const SeriesModel model(s, std::make_shared<ClosedFormBeam>(), d.after.mechanisms);
+  j["parameters"] = parameters_json(s, d, model);
+  add_selection(j, d);
+  j["structure"] = {{"statistic", d.structure_statistic}, {"threshold", d.structure_threshold},
+                    {"bins", d.structure_bins}, {"unexplained", d.unexplained}};
+  add_input(j, s, d);
+  j["simulation"] = simulation_json(d, model);
+  j["seconds"] = d.seconds;
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <thread>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,9 +38,10 @@ std::string jnum(const nlohmann::json& v, int prec = 4) {
   return v.is_number() ? fmt(v.get<double>(), prec) : "-";
 }
 
-}  // namespace
 
-void write_report(const std::string& out) {
+using CurveRows = std::vector<std::vector<std::array<double, 5>>>;  // per test: time, u, F, baseline, final
+
+nlohmann::json read_diagnosis(const std::string& out) {
   const std::string jpath = (fs::path(out) / "diagnosis.json").string();
   std::ifstream jf(jpath);
   if (!jf) throw InputError(jpath, 0, "", "cannot open (run straw diagnose first)");
@@ -49,12 +51,15 @@ void write_report(const std::string& out) {
   } catch (const std::exception& e) {
     throw InputError(jpath, 0, "", std::string("not valid JSON: ") + e.what());
   }
-  // curves.csv: test_index,time_s,displacement_mm,force_N,baseline_N,final_N
+  return j;
+}
+
+// curves.csv: test_index,time_s,displacement_mm,force_N,baseline_N,final_N
+CurveRows read_curves(const std::string& out, std::size_t ntests) {
   const std::string cpath = (fs::path(out) / "curves.csv").string();
   std::ifstream cf(cpath);
   if (!cf) throw InputError(cpath, 0, "", "cannot open");
-  const std::size_t ntests = j["tests"].size();
-  std::vector<std::vector<std::array<double, 5>>> rows(ntests);
+  CurveRows rows(ntests);
   std::string line;
   int ln = 0;
   while (std::getline(cf, line)) {
@@ -70,8 +75,10 @@ void write_report(const std::string& out) {
     if (t >= ntests) throw InputError(cpath, ln, "test_index", "out of range");
     rows[t].push_back({v[1], v[2], v[3], v[4], v[5]});
   }
+  return rows;
+}
 
-  std::ostringstream h;
+void write_head(std::ostringstream& h, nlohmann::json& j) {
   h << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Diagnosis: "
     << html_escape(j["series"]["name"].get<std::string>()) << "</title><style>"
     << "body{font-family:sans-serif;max-width:1400px;margin:auto;padding:0 24px}table{border-collapse:collapse}"
@@ -83,8 +90,10 @@ void write_report(const std::string& out) {
   h << "<h1>Mismatch diagnosis: " << html_escape(j["series"]["name"].get<std::string>()) << "</h1>";
   h << "<p>" << j["series"]["tests"] << " recordings of " << j["series"]["specimens"]
     << " specimens (" << html_escape(j["series"]["material"].get<std::string>()) << ").</p>";
+}
 
-  // Each test has one name, its id, in every table and plot below.
+// Each test has one name, its id, in every table and plot below.
+void write_tests(std::ostringstream& h, nlohmann::json& j) {
   h << "<h2>Tests</h2><table><tr><th>test</th><th>specimen</th><th>span (mm)</th><th>protocol</th>"
        "<th>samples analysed</th><th>samples</th></tr>";
   for (const auto& t : j["tests"])
@@ -93,6 +102,10 @@ void write_report(const std::string& out) {
       << html_escape(t.value("protocol", "")) << "</td><td class=n>" << t.value("analysed", 0) << "</td><td class=n>"
       << t.value("samples", 0) << "</td></tr>";
   h << "</table>";
+}
+
+// What is missing, and every statement that qualifies it (competing, withdrawn, refused).
+void write_findings(std::ostringstream& h, nlohmann::json& j) {
   h << "<h2>Missing physics</h2>";
   if (j["missing_physics"].empty())
     h << "<p><b>Nothing missing</b>: the baseline explains the recordings within their noise.</p>";
@@ -125,6 +138,9 @@ void write_report(const std::string& out) {
     for (const auto& c : j["refused"])
       h << "<p><b>Not named</b> although it improves the fit: " << html_escape(c["form"].get<std::string>())
         << ": " << html_escape(c["reason"].get<std::string>()) << ".</p>";
+}
+
+void write_fits_and_parameters(std::ostringstream& h, nlohmann::json& j) {
   h << "<h2>Fit before and after</h2><table><tr><th></th><th>model</th><th>RMSE (N)</th><th>BIC</th>"
        "<th>log L</th><th>parameters</th></tr>";
   for (const char* k : {"fit_before", "fit_after"}) {
@@ -148,7 +164,9 @@ void write_report(const std::string& out) {
     h << "<tr><td>" << html_escape(e["specimen"].get<std::string>()) << "</td><td>" << jnum(e["E_GPa"])
       << "</td><td>" << jnum(e["sd_GPa"], 2) << "</td><td>" << jnum(e["E_baseline_GPa"]) << "</td></tr>";
   h << "</table>";
+}
 
+void write_mismatch(std::ostringstream& h, nlohmann::json& j) {
   h << "<h2>Where the baseline fails</h2>";
   if (j["mismatch"].empty()) h << "<p>No bin of the baseline residual is outside the noise.</p>";
   else {
@@ -159,7 +177,10 @@ void write_report(const std::string& out) {
         << jnum(m["to_mm"]) << "</td><td>" << html_escape(m["description"].get<std::string>()) << "</td></tr>";
     h << "</table>";
   }
+}
 
+// The selection's candidates, the identifiability statements and the input's skipped rows.
+void write_selection_and_input(std::ostringstream& h, nlohmann::json& j) {
   h << "<h2>Mechanisms tested</h2><table><tr><th>step</th><th>mechanism</th><th>LR</th><th>threshold</th>"
        "<th>p</th><th>&Delta;BIC</th><th>RMSE (N)</th><th>named</th><th>note</th></tr>";
   for (const auto& c : j["candidates"])
@@ -178,54 +199,71 @@ void write_report(const std::string& out) {
   for (const auto& e : j["excluded"])
     h << "<li>" << html_escape(e["test"].get<std::string>()) << ": " << html_escape(e["note"].get<std::string>()) << "</li>";
   h << "</ul>";
+}
 
+// The force-displacement plot of test t (measured, baseline, final) and its residuals.
+std::pair<std::string, std::string> curve_svgs(nlohmann::json& j, const CurveRows& rows, std::size_t t) {
+  const auto& r = rows[t];
+  const std::size_t step = std::max<std::size_t>(1, r.size() / 400);
+  Plot fd, res;
+  const std::string id = j["tests"][t]["id"].get<std::string>();
+  fd.title = id + " (span " + jnum(j["tests"][t]["span_mm"]) + " mm, " +
+             j["tests"][t]["protocol"].get<std::string>() + ")";
+  fd.x_label = "crosshead displacement (mm)";
+  fd.y_label = "force (N)";
+  fd.width_px = 440;
+  fd.height_px = 320;
+  res = fd;
+  res.title = id + ": residual (measured - model)";
+  res.y_label = "residual (N)";
+  PlotSeries meas, base, fin, rb, rf;
+  // One colour (and dash) per curve in every plot: measured grey points, baseline red dashed,
+  // final blue.
+  meas.label = "measured";
+  meas.style = "points";
+  meas.colour = "#7f7f7f";
+  base.label = rb.label = "baseline";
+  base.colour = rb.colour = "#d62728";
+  base.dash = rb.dash = 2;
+  fin.label = rf.label = "final";
+  fin.colour = rf.colour = "#1f77b4";
+  for (std::size_t i = 0; i < r.size(); i += step) {
+    meas.x.push_back(r[i][1]);
+    meas.y.push_back(r[i][2]);
+    base.x.push_back(r[i][1]);
+    base.y.push_back(r[i][3]);
+    fin.x.push_back(r[i][1]);
+    fin.y.push_back(r[i][4]);
+    rb.x.push_back(r[i][1]);
+    rb.y.push_back(r[i][2] - r[i][3]);
+    rf.x.push_back(r[i][1]);
+    rf.y.push_back(r[i][2] - r[i][4]);
+  }
+  fd.series = {meas, base, fin};
+  res.series = {rb, rf};
+  return {render_svg(fd), render_svg(res)};
+}
+
+}  // namespace
+
+void write_report(const std::string& out) {
+  // Not const: a key an older diagnosis.json lacks reads as null (json::operator[] adds it).
+  nlohmann::json j = read_diagnosis(out);
+  const std::size_t ntests = j["tests"].size();
+  const CurveRows rows = read_curves(out, ntests);
+  std::ostringstream h;
+  write_head(h, j);
+  write_tests(h, j);
+  write_findings(h, j);
+  write_fits_and_parameters(h, j);
+  write_mismatch(h, j);
+  write_selection_and_input(h, j);
   h << "<h2>Curves and residuals</h2><div class=\"plots\">";
   // Two gnuplot processes at a time (the plots are independent).
   std::vector<std::string> svg(2 * ntests);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
-  for (std::size_t t; (t = next++) < ntests;) {
-    const auto& r = rows[t];
-    const std::size_t step = std::max<std::size_t>(1, r.size() / 400);
-    Plot fd, res;
-    const std::string id = j["tests"][t]["id"].get<std::string>();
-    fd.title = id + " (span " + jnum(j["tests"][t]["span_mm"]) + " mm, " +
-               j["tests"][t]["protocol"].get<std::string>() + ")";
-    fd.x_label = "crosshead displacement (mm)";
-    fd.y_label = "force (N)";
-    fd.width_px = 440;
-    fd.height_px = 320;
-    res = fd;
-    res.title = id + ": residual (measured - model)";
-    res.y_label = "residual (N)";
-    PlotSeries meas, base, fin, rb, rf;
-    // One colour (and dash) per curve in every plot: measured grey points, baseline red dashed,
-    // final blue.
-    meas.label = "measured";
-    meas.style = "points";
-    meas.colour = "#7f7f7f";
-    base.label = rb.label = "baseline";
-    base.colour = rb.colour = "#d62728";
-    base.dash = rb.dash = 2;
-    fin.label = rf.label = "final";
-    fin.colour = rf.colour = "#1f77b4";
-    for (std::size_t i = 0; i < r.size(); i += step) {
-      meas.x.push_back(r[i][1]);
-      meas.y.push_back(r[i][2]);
-      base.x.push_back(r[i][1]);
-      base.y.push_back(r[i][3]);
-      fin.x.push_back(r[i][1]);
-      fin.y.push_back(r[i][4]);
-      rb.x.push_back(r[i][1]);
-      rb.y.push_back(r[i][2] - r[i][3]);
-      rf.x.push_back(r[i][1]);
-      rf.y.push_back(r[i][2] - r[i][4]);
-    }
-    fd.series = {meas, base, fin};
-    res.series = {rb, rf};
-    svg[2 * t] = render_svg(fd);
-    svg[2 * t + 1] = render_svg(res);
-  }
+    for (std::size_t t; (t = next++) < ntests;) std::tie(svg[2 * t], svg[2 * t + 1]) = curve_svgs(j, rows, t);
   };
   std::thread helper(work);
   work();

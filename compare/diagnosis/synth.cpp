@@ -76,16 +76,15 @@ nlohmann::json measure_sections(Series& series, const std::vector<double>& E_tru
   return E;
 }
 
-SynthSeries synthesize(const SynthOptions& o) {
-  const bool null = o.mechanism == "null";
-  SynthRng rng(o.seed);
-  const double m = o.magnitude >= 0 ? std::min(1.0, o.magnitude) : rng.uniform(0, 1);
-  const double eps_max = 0.015;
-  const double length = 81e-3;
+namespace {
 
-  Series truth_series;  // true geometry: what the forces are made with
+// The series the forces are made with (true geometry): 3 tests per specimen, the forces Eq. 6's
+// with the true E for now (so that the mechanisms' data-scaled ranges are set as the diagnosis
+// will set them).
+Series planned_series(const SynthOptions& o, double eps_max, SynthRng& rng, std::vector<double>& E_true) {
+  const double length = 81e-3;
+  Series truth_series;
   truth_series.name = "synthetic";
-  std::vector<double> E_true;
   add_random_specimens(o.specimens, length, rng, truth_series, E_true);
   truth_series.tests_of_specimen.resize(o.specimens);
   // The 50 mm test with a 4 mm nose: two nose diameters tell a contact compliance (it grows as the
@@ -124,19 +123,27 @@ SynthSeries synthesize(const SynthOptions& o) {
       truth_series.tests.push_back(std::move(t));
     }
   }
+  return truth_series;
+}
 
-  // The concealed mechanism's parameters, scaled to the median specimen at the shortest span.
+// "a+b" conceals several mechanisms at once (same magnitude position m for each).
+std::vector<std::string> concealed_ids(const std::string& mechanism) {
+  std::vector<std::string> ids;
+  if (mechanism != "null")
+    for (std::size_t a = 0, b; a <= mechanism.size(); a = b + 1) {
+      b = mechanism.find('+', a);
+      if (b == std::string::npos) b = mechanism.size();
+      ids.push_back(mechanism.substr(a, b - a));
+    }
+  return ids;
+}
+
+// The concealed mechanisms' parameters (physical, SI) at magnitude position m, scaled to the
+// median specimen at the shortest span.
+std::vector<std::vector<double>> concealed_parameters(const std::vector<std::string>& ids, double m,
+                                                      double eps_max, const SynthOptions& o, SynthRng& rng) {
   const Section median{4.34e-3, 4.34e-3, 0.42e-3};
   const double C30 = 0.03 * 0.03 * 0.03 / (48 * 2e9 * median.second_moment());
-  nlohmann::json params = nlohmann::json::object();
-  // "a+b" conceals several mechanisms at once (same magnitude position m for each).
-  std::vector<std::string> ids;
-  if (!null)
-    for (std::size_t a = 0, b; a <= o.mechanism.size(); a = b + 1) {
-      b = o.mechanism.find('+', a);
-      if (b == std::string::npos) b = o.mechanism.size();
-      ids.push_back(o.mechanism.substr(a, b - a));
-    }
   std::vector<std::vector<double>> pm;
   for (const auto& id : ids) {
     std::vector<double> p;
@@ -166,20 +173,15 @@ SynthSeries synthesize(const SynthOptions& o) {
     }
     pm.push_back(p);
   }
-  SeriesModel model(truth_series, std::make_shared<ClosedFormBeam>(), ids);
-  std::vector<double> theta(model.size(), 0.0);
-  for (int i = 0; i < o.specimens; ++i) theta[model.specimen_param(i)] = std::log(E_true[i] / 1e9);
-  for (std::size_t q = 0; q < ids.size(); ++q) {
-    const auto specs = model.mechanism(q).parameters();
-    for (std::size_t k = 0; k < specs.size(); ++k) {
-      theta[model.mechanism_offset(q) + k] = to_internal(specs[k], pm[q][k]);
-      params[specs[k].name] = pm[q][k] * specs[k].display_scale;
-    }
-  }
+  return pm;
+}
 
-  // Zero offsets: the crosshead is zeroed at a preload of 0.05-0.15 N (bisection on u0).
+// Zero offsets: the crosshead is zeroed at a preload of 0.05-0.15 N (bisection on u0); the
+// recordings' forces from the model with the offsets found.  Returns the preloads.
+nlohmann::json zero_at_preload(const SeriesModel& model, int specimens, std::vector<double>& theta,
+                               Series& truth_series, SynthRng& rng) {
   nlohmann::json preloads = nlohmann::json::array();
-  for (int i = 0; i < o.specimens; ++i) {
+  for (int i = 0; i < specimens; ++i) {
     State carried;
     for (std::size_t j : truth_series.tests_of_specimen[i]) {
       TestInfo& t = truth_series.tests[j];
@@ -202,6 +204,32 @@ SynthSeries synthesize(const SynthOptions& o) {
       preloads.push_back(pre);
     }
   }
+  return preloads;
+}
+
+}  // namespace
+
+SynthSeries synthesize(const SynthOptions& o) {
+  SynthRng rng(o.seed);
+  const double m = o.magnitude >= 0 ? std::min(1.0, o.magnitude) : rng.uniform(0, 1);
+  const double eps_max = 0.015;
+  std::vector<double> E_true;
+  Series truth_series = planned_series(o, eps_max, rng, E_true);
+
+  nlohmann::json params = nlohmann::json::object();
+  const std::vector<std::string> ids = concealed_ids(o.mechanism);
+  const std::vector<std::vector<double>> pm = concealed_parameters(ids, m, eps_max, o, rng);
+  SeriesModel model(truth_series, std::make_shared<ClosedFormBeam>(), ids);
+  std::vector<double> theta(model.size(), 0.0);
+  for (int i = 0; i < o.specimens; ++i) theta[model.specimen_param(i)] = std::log(E_true[i] / 1e9);
+  for (std::size_t q = 0; q < ids.size(); ++q) {
+    const auto specs = model.mechanism(q).parameters();
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      theta[model.mechanism_offset(q) + k] = to_internal(specs[k], pm[q][k]);
+      params[specs[k].name] = pm[q][k] * specs[k].display_scale;
+    }
+  }
+  const nlohmann::json preloads = zero_at_preload(model, o.specimens, theta, truth_series, rng);
 
   // Load-cell noise: AR(1) (drift, electronics) + white, quantised to 5 mN.
   for (auto& t : truth_series.tests) add_load_cell_noise(t.recording, rng);
