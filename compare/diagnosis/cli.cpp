@@ -79,9 +79,7 @@ void print_summary(const Diagnosis& d) {
                 << "): " << c.id << ": " << c.refusal << "\n";
 }
 
-}  // namespace
-
-void register_commands(CLI::App& app, CLI::App& bench) {
+void add_diagnose(CLI::App& app) {
   auto da = std::make_shared<DiagnoseArgs>();
   CLI::App* dg = app.add_subcommand("diagnose", "Locate and name the physics missing from a model of a series of recordings");
   dg->add_option("series", da->series, "series folder (series.toml + recordings)")->required();
@@ -105,12 +103,16 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     print_summary(d);
     if (s.skipped_rows()) std::cout << "skipped rows: " << s.skipped_rows() << "\n";
   });
+}
 
+void add_diagnose_report(CLI::App& app) {
   auto rdir = std::make_shared<std::string>();
   CLI::App* rp = app.add_subcommand("diagnose-report", "Rebuild report.html of a diagnosis from its result files");
   rp->add_option("dir", *rdir, "output folder of straw diagnose")->required();
   rp->callback([rdir] { write_report(*rdir); });
+}
 
+void add_synth(CLI::App& app) {
   auto so = std::make_shared<SynthOptions>();
   auto sout = std::make_shared<std::string>();
   CLI::App* sy = app.add_subcommand("synth", "Write a synthetic series with a concealed mechanism (or none)");
@@ -139,7 +141,9 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     write_series(s, *sout, so->format);
     std::cout << "wrote " << s.series.tests.size() << " recordings to " << *sout << "\n";
   });
+}
 
+void add_diagnose_evaluate(CLI::App& app) {
   auto eo = std::make_shared<EvaluationOptions>();
   auto eout = std::make_shared<std::string>();
   CLI::App* ev = app.add_subcommand("diagnose-evaluate", "Blind evaluation of the diagnosis on synthetic series");
@@ -171,7 +175,9 @@ void register_commands(CLI::App& app, CLI::App& bench) {
     }
     if (!eout->empty()) write_json(*eout, eo->truth == "both" ? out : out.begin().value());
   });
+}
 
+void add_bench_diagnose(CLI::App& bench) {
   auto nrec = std::make_shared<int>(30);
   auto bsim = std::make_shared<std::string>("beam");
   auto bmech = std::make_shared<std::string>("viscoelasticity");
@@ -220,6 +226,16 @@ void register_commands(CLI::App& app, CLI::App& bench) {
                 << " s (part of the wall above), " << dem_s / std::max(1L, d.engine->runs) * 2
                 << " s per run (2 threads)\n";
   });
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app, CLI::App& bench) {
+  add_diagnose(app);
+  add_diagnose_report(app);
+  add_synth(app);
+  add_diagnose_evaluate(app);
+  add_bench_diagnose(bench);
 }
 
 }  // namespace straw::diagnosis

@@ -93,17 +93,12 @@ std::vector<double> forces(const Truth& tr, const TestInfo& t, const Section& se
   return F;
 }
 
-}  // namespace
-
-SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
-  const auto& classes = engine_truth_classes();
-  if (std::find(classes.begin(), classes.end(), o.mechanism) == classes.end())
-    throw std::invalid_argument("engine-truth generator: unknown class '" + o.mechanism + "'");
-  SynthRng rng(o.seed);
-  const double eps_max = 0.015, length = 81e-3;
+// The engine-truth series (true geometry): four tests per specimen, forces still zero.
+Series engine_planned_series(const EngineSynthOptions& o, double eps_max, SynthRng& rng,
+                             std::vector<double>& E_true) {
+  const double length = 81e-3;
   Series ts;
   ts.name = "engine-truth";
-  std::vector<double> E_true;
   add_random_specimens(o.specimens, length, rng, ts, E_true);
   ts.tests_of_specimen.resize(o.specimens);
   // The 30 mm test again with a 4 mm nose: on one specimen at one span, only the nose differs,
@@ -136,13 +131,17 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
       ts.tests.push_back(std::move(t));
     }
   }
+  return ts;
+}
 
+// The concealed truth at a magnitude position m drawn here; its parameters as reported in `params`.
+Truth engine_truth(const EngineSynthOptions& o, double eps_max, SynthRng& rng, double& m,
+                   nlohmann::json& params) {
   Truth tr;
   tr.mechanism = o.mechanism;
-  nlohmann::json params = nlohmann::json::object();
   const Section median{4.34e-3, 4.34e-3, 0.42e-3};
   const double C30 = 0.03 * 0.03 * 0.03 / (48 * 2e9 * median.second_moment());
-  const double m = rng.uniform(0, 1);
+  m = rng.uniform(0, 1);
   if (o.mechanism == "shear_deformation") {
     tr.physics.E_over_G = 4 + 8 * m;
     params["E_over_G"] = tr.physics.E_over_G;
@@ -168,17 +167,23 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
     tr.a = loss / (eps_max / tr.eps0 - 1);
     params = {{"a", tr.a}, {"eps0", tr.eps0}, {"loss_at_max_strain", loss}};
   }
+  return tr;
+}
 
-  // Every class: the rig's support contacts as recorded (the rounded inner edges the straw rests
-  // on, from the DEM case when there is one; otherwise not recorded).
-  if (!o.dem_case.empty()) {
-    const double support = DemStraw(o.dem_case).support_contact_diameter_m();
-    for (auto& t : ts.tests) t.support_diameter_m = support;
-  }
+// DEM classes: a load-unload run per test with the physics on and one with it off.
+struct EngineRuns {
+  std::unique_ptr<DemStraw> dem;  // null: not a DEM class
+  std::vector<EngineCurve> on, off;
+};
 
-  // DEM classes: a load-unload run per test with the physics on and one with it off.
-  std::unique_ptr<DemStraw> dem;
-  std::vector<EngineCurve> on(ts.tests.size()), off(ts.tests.size());
+EngineRuns run_engine(const EngineSynthOptions& o, const Truth& tr, const Series& ts,
+                      const std::vector<double>& E_true) {
+  EngineRuns runs;
+  std::unique_ptr<DemStraw>& dem = runs.dem;
+  std::vector<EngineCurve>& on = runs.on;
+  std::vector<EngineCurve>& off = runs.off;
+  on.resize(ts.tests.size());
+  off.resize(ts.tests.size());
   if (is_dem_class(o.mechanism)) {
     if (o.dem_case.empty()) throw std::invalid_argument("engine-truth generator: no DEM case for class " + o.mechanism);
     dem = std::make_unique<DemStraw>(o.dem_case);
@@ -193,16 +198,22 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
       off[j] = dem->run(t.span_m, t.indenter_diameter_m, sec, E_true[t.specimen], DemPhysics{}, travel);
     }
   }
+  return runs;
+}
 
-  // Zero offsets: the crosshead is zeroed at a preload of 0.05-0.15 N (bisection on u0).
+// Zero offsets: the crosshead is zeroed at a preload of 0.05-0.15 N (bisection on u0); the
+// recordings' forces from the truth with the offsets found.  Returns the preloads.
+nlohmann::json zero_engine_series_at_preload(const EngineSynthOptions& o, const Truth& tr,
+                                             const EngineRuns& runs, const std::vector<double>& E_true,
+                                             Series& ts, SynthRng& rng) {
   nlohmann::json preloads = nlohmann::json::array();
   for (int i = 0; i < o.specimens; ++i) {
     TruthState carried;
     for (std::size_t j : ts.tests_of_specimen[i]) {
       TestInfo& t = ts.tests[j];
       const Section& sec = ts.specimens[i].section;
-      const EngineCurve* pon = dem ? &on[j] : nullptr;
-      const EngineCurve* poff = dem ? &off[j] : nullptr;
+      const EngineCurve* pon = runs.dem ? &runs.on[j] : nullptr;
+      const EngineCurve* poff = runs.dem ? &runs.off[j] : nullptr;
       const double pre = rng.uniform(0.05, 0.15);
       const std::size_t n = t.analysed;
       t.analysed = 1;
@@ -219,6 +230,33 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
       preloads.push_back(pre);
     }
   }
+  return preloads;
+}
+
+}  // namespace
+
+SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
+  const auto& classes = engine_truth_classes();
+  if (std::find(classes.begin(), classes.end(), o.mechanism) == classes.end())
+    throw std::invalid_argument("engine-truth generator: unknown class '" + o.mechanism + "'");
+  SynthRng rng(o.seed);
+  const double eps_max = 0.015;
+  std::vector<double> E_true;
+  Series ts = engine_planned_series(o, eps_max, rng, E_true);
+  double m = 0;
+  nlohmann::json params = nlohmann::json::object();
+  const Truth tr = engine_truth(o, eps_max, rng, m, params);
+
+  // Every class: the rig's support contacts as recorded (the rounded inner edges the straw rests
+  // on, from the DEM case when there is one; otherwise not recorded).
+  if (!o.dem_case.empty()) {
+    const double support = DemStraw(o.dem_case).support_contact_diameter_m();
+    for (auto& t : ts.tests) t.support_diameter_m = support;
+  }
+
+  const EngineRuns runs = run_engine(o, tr, ts, E_true);
+  const std::unique_ptr<DemStraw>& dem = runs.dem;
+  const nlohmann::json preloads = zero_engine_series_at_preload(o, tr, runs, E_true, ts, rng);
   for (auto& t : ts.tests) add_load_cell_noise(t.recording, rng);
 
   SynthSeries out;

@@ -20,12 +20,13 @@ std::string diagnosis_label(const std::vector<std::string>& m) {
   return "several";
 }
 
-EvaluationResult evaluate(const EvaluationOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+// The initial result: the classes (default: null and every physics, or the engine-truth classes),
+// the labels of the matrix and empty counts.
+EvaluationResult empty_result(const EvaluationOptions& o, bool engines) {
   EvaluationResult r;
   r.classes = o.classes;
-  const bool engines = o.truth == "engines";
-  if (!engines && o.truth != "shared") throw std::invalid_argument("truth must be shared or engines, not " + o.truth);
   if (r.classes.empty() && engines) r.classes = engine_truth_classes();
   r.unexplained_aside = o.unexplained_aside || engines;
   if (r.classes.empty()) {
@@ -40,70 +41,96 @@ EvaluationResult evaluate(const EvaluationOptions& o) {
   r.correct.assign(r.classes.size(), 0);
   r.total.assign(r.classes.size(), 0);
   r.series = nlohmann::json::array();
+  return r;
+}
+
+SynthSeries generate(const EvaluationOptions& o, bool engines, const std::string& cls, unsigned long seed) {
+  SynthOptions so;
+  so.mechanism = cls;
+  so.seed = seed;
+  so.specimens = o.specimens;
+  so.strength = o.strength;
+  EngineSynthOptions eo;
+  eo.mechanism = so.mechanism;
+  eo.seed = so.seed;
+  eo.specimens = so.specimens;
+  eo.dem_case = o.dem_case;
+  return engines ? synthesize_from_engines(eo) : synthesize(so);
+}
+
+// Counts one diagnosis of class c in the matrix; returns its label.
+std::string score(EvaluationResult& r, std::size_t c, const Diagnosis& d) {
+  std::vector<std::string> named_physics = d.missing_physics;
+  const bool leftover = named_physics.size() > 1 && std::find(named_physics.begin(), named_physics.end(), "unexplained") != named_physics.end();
+  if (leftover) ++r.with_unexplained;
+  if (r.unexplained_aside && leftover) named_physics.erase(std::find(named_physics.begin(), named_physics.end(), "unexplained"));
+  const std::string label = diagnosis_label(named_physics);
+  // A class "a+b" is named correctly when exactly {a, b} is named, in any order.
+  std::vector<std::string> want_set, got = named_physics;
+  for (std::size_t a0 = 0, b0; r.classes[c] != "null" && a0 <= r.classes[c].size(); a0 = b0 + 1) {
+    b0 = r.classes[c].find('+', a0);
+    if (b0 == std::string::npos) b0 = r.classes[c].size();
+    want_set.push_back(r.classes[c].substr(a0, b0 - a0));
+  }
+  std::sort(want_set.begin(), want_set.end());
+  std::sort(got.begin(), got.end());
+  std::size_t li = std::find(r.labels.begin(), r.labels.end(), label) - r.labels.begin();
+  if (li == r.labels.size()) li = r.labels.size() - 1;
+  ++r.confusion[c][li];
+  ++r.total[c];
+  if (got == want_set) ++r.correct[c];
+  if (!d.competing.empty()) ++r.with_competing;
+  const bool named = !d.after.mechanisms.empty();
+  const double ratio = d.after.rmse / d.before.rmse;
+  if (named) {
+    r.worst_rmse_ratio = std::max(r.worst_rmse_ratio, ratio);
+    if (!(d.after.rmse < d.before.rmse && d.after.bic < d.before.bic)) ++r.improvement_failures;
+  }
+  return label;
+}
+
+nlohmann::json series_record(const std::string& cls, unsigned long seed, const SynthSeries& syn,
+                             const Series& s, const Diagnosis& d) {
+  nlohmann::json cand = nlohmann::json::array();
+  for (const auto& ct : d.candidates)
+    if (ct.step > 0) cand.push_back({{"step", ct.step}, {"id", ct.id}, {"lr", ct.lr}, {"df", ct.extra_parameters},
+                                     {"significant", ct.significant}});
+  double fmax = 0;
+  for (const auto& t : s.tests)
+    for (double f : t.recording.force_N) fmax = std::max(fmax, f);
+  return {{"class", cls}, {"seed", seed}, {"magnitude", syn.truth["magnitude"]},
+          {"candidates", cand}, {"structure", d.structure_statistic},
+          {"structure_bins", d.structure_bins},
+          {"baseline_rmse_percent_of_peak", 100 * d.before.rmse / fmax},
+          {"named", d.missing_physics}, {"forms", d.forms},
+          {"competing", d.competing.size()}, {"rmse_before_N", d.before.rmse},
+          {"rmse_after_N", d.after.rmse}, {"bic_before", d.before.bic},
+          {"bic_after", d.after.bic}, {"seconds", d.seconds}};
+}
+
+}  // namespace
+
+EvaluationResult evaluate(const EvaluationOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool engines = o.truth == "engines";
+  if (!engines && o.truth != "shared") throw std::invalid_argument("truth must be shared or engines, not " + o.truth);
+  EvaluationResult r = empty_result(o, engines);
   const std::string work = o.work_dir.empty()
                                ? (fs::temp_directory_path() / "straw_diagnosis_eval").string()
                                : o.work_dir;
   for (std::size_t c = 0; c < r.classes.size(); ++c) {
     for (int k = 0; k < o.per_class; ++k) {
-      SynthOptions so;
-      so.mechanism = r.classes[c];
-      so.seed = o.seed0 + 1000 * c + static_cast<unsigned long>(k);
-      so.specimens = o.specimens;
-      so.strength = o.strength;
-      EngineSynthOptions eo;
-      eo.mechanism = so.mechanism;
-      eo.seed = so.seed;
-      eo.specimens = so.specimens;
-      eo.dem_case = o.dem_case;
-      const auto syn = engines ? synthesize_from_engines(eo) : synthesize(so);
+      const unsigned long seed = o.seed0 + 1000 * c + static_cast<unsigned long>(k);
+      const auto syn = generate(o, engines, r.classes[c], seed);
       const std::string dir = (fs::path(work) / ((engines ? "engines_" : "") + r.classes[c] + "_" +
-                                                 std::to_string(so.seed))).string();
+                                                 std::to_string(seed))).string();
       write_series(syn, dir, "plain");
       const Series s = read_series(dir);  // through the reader, as a user's series would go
       const Diagnosis d = diagnose(s, o.diagnose);
-      std::vector<std::string> named_physics = d.missing_physics;
-      const bool leftover = named_physics.size() > 1 && std::find(named_physics.begin(), named_physics.end(), "unexplained") != named_physics.end();
-      if (leftover) ++r.with_unexplained;
-      if (r.unexplained_aside && leftover) named_physics.erase(std::find(named_physics.begin(), named_physics.end(), "unexplained"));
-      const std::string label = diagnosis_label(named_physics);
-      // A class "a+b" is named correctly when exactly {a, b} is named, in any order.
-      std::vector<std::string> want_set, got = named_physics;
-      for (std::size_t a0 = 0, b0; r.classes[c] != "null" && a0 <= r.classes[c].size(); a0 = b0 + 1) {
-        b0 = r.classes[c].find('+', a0);
-        if (b0 == std::string::npos) b0 = r.classes[c].size();
-        want_set.push_back(r.classes[c].substr(a0, b0 - a0));
-      }
-      std::sort(want_set.begin(), want_set.end());
-      std::sort(got.begin(), got.end());
-      std::size_t li = std::find(r.labels.begin(), r.labels.end(), label) - r.labels.begin();
-      if (li == r.labels.size()) li = r.labels.size() - 1;
-      ++r.confusion[c][li];
-      ++r.total[c];
-      if (got == want_set) ++r.correct[c];
-      if (!d.competing.empty()) ++r.with_competing;
-      const bool named = !d.after.mechanisms.empty();
-      const double ratio = d.after.rmse / d.before.rmse;
-      if (named) {
-        r.worst_rmse_ratio = std::max(r.worst_rmse_ratio, ratio);
-        if (!(d.after.rmse < d.before.rmse && d.after.bic < d.before.bic)) ++r.improvement_failures;
-      }
-      nlohmann::json cand = nlohmann::json::array();
-      for (const auto& ct : d.candidates)
-        if (ct.step > 0) cand.push_back({{"step", ct.step}, {"id", ct.id}, {"lr", ct.lr}, {"df", ct.extra_parameters},
-                                         {"significant", ct.significant}});
-      double fmax = 0;
-      for (const auto& t : s.tests)
-        for (double f : t.recording.force_N) fmax = std::max(fmax, f);
-      r.series.push_back({{"class", r.classes[c]}, {"seed", so.seed}, {"magnitude", syn.truth["magnitude"]},
-                          {"candidates", cand}, {"structure", d.structure_statistic},
-                          {"structure_bins", d.structure_bins},
-                          {"baseline_rmse_percent_of_peak", 100 * d.before.rmse / fmax},
-                          {"named", d.missing_physics}, {"forms", d.forms},
-                          {"competing", d.competing.size()}, {"rmse_before_N", d.before.rmse},
-                          {"rmse_after_N", d.after.rmse}, {"bic_before", d.before.bic},
-                          {"bic_after", d.after.bic}, {"seconds", d.seconds}});
+      const std::string label = score(r, c, d);
+      r.series.push_back(series_record(r.classes[c], seed, syn, s, d));
       if (o.progress)
-        std::cerr << r.classes[c] << " seed " << so.seed << " m=" << syn.truth["magnitude"]
+        std::cerr << r.classes[c] << " seed " << seed << " m=" << syn.truth["magnitude"]
                   << " -> " << label << " (" << d.seconds << " s)\n";
       std::error_code ec;
       fs::remove_all(dir, ec);

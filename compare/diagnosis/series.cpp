@@ -106,23 +106,20 @@ fs::path repository_root(const fs::path& start) {
   return {};
 }
 
-}  // namespace
+// Where the recordings are read from, and why (for the "recording not found" message).
+struct DataFolder {
+  fs::path path;
+  std::string origin;
+};
 
-Series read_series(const std::string& dir, const SeriesOptions& options) {
-  const fs::path folder(dir);
-  const std::string path = (folder / "series.toml").string();
-  auto cf = CaseFile::load(path);
-  cf->check_top_level({"series", "analysis", "specimen", "test"});
-  const Table root = cf->root();
-  Series s;
-  s.dir = dir;
-
+// [series]: name, material, note and the folder of the recordings.
+DataFolder read_series_table(const Table& root, const fs::path& folder, const SeriesOptions& options,
+                             Series& s) {
   const Table st = root.table("series");
   s.name = st.string("name");
   s.material = st.string_or("material", "");
   s.note = st.string_or("note", "");
   fs::path data = folder;
-  // Where the recordings are looked for and why, for the "recording not found" message.
   std::string data_origin = "the series folder (no [series] data_dir)";
   if (st.has("data_dir")) {
     const std::string rel = st.choice_or("data_dir_relative_to", {"series", "repository"}, "series");
@@ -145,7 +142,16 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
     data_origin = "--data-dir";
   }
   st.finish();
+  return {data, data_origin};
+}
 
+// How the recordings are analysed ([analysis]; also the simulation the diagnosis re-runs).
+struct Analysis {
+  bool skip_bad_rows = false, exclude_after_peak = true;
+  double end_fraction = 1.0;  // of the maximum force
+};
+
+Analysis read_analysis(const Table& root, const fs::path& folder, const SeriesOptions& options, Series& s) {
   bool skip = options.skip_bad_rows, after_peak = true;
   double fraction = 1.0;
   if (auto a = root.optional_table("analysis")) {
@@ -176,7 +182,10 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
                                                 "cases/paper/bending.toml above " + folder.string());
     s.dem_case = p.string();
   }
+  return {skip, after_peak, fraction};
+}
 
+void read_specimens(const Table& root, Series& s) {
   std::set<std::string> ids;
   for (const Table& t : root.array_of_tables("specimen")) {
     SpecimenInfo sp;
@@ -199,9 +208,45 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
   }
   if (s.specimens.empty()) root.fail("specimen", "no [[specimen]] in the series");
   s.tests_of_specimen.resize(s.specimens.size());
+}
 
+// The part of recording ti that is analysed (on monotone loading up to the first sample reaching
+// the end fraction of the maximum force; the rest excluded, and said so) and its segments.
+void analyse_recording(const Table& t, const Analysis& an, TestInfo& ti) {
+  const bool after_peak = an.exclude_after_peak;
+  const double fraction = an.end_fraction;
+  const auto& r = ti.recording;
+  ti.analysed = r.size();
+  // Bending loads are positive; with no positive force no sample reaches `fraction` of the
+  // maximum below (the search read past the end).
+  const double fmax = *std::max_element(r.force_N.begin(), r.force_N.end());
+  if (!(fmax > 0))
+    t.fail("file", "the force is never positive in " + ti.file + " (maximum " +
+                       std::to_string(fmax) + " N): is the load recorded as negative?");
+  if (after_peak) {
+    const bool monotone = std::is_sorted(r.displacement_m.begin(), r.displacement_m.end());
+    // The first sample reaching `fraction` of the maximum (the maximum itself by default).
+    std::size_t peak = 0;
+    while (peak + 1 < r.size() && r.force_N[peak] < fraction * fmax) ++peak;
+    if (monotone && peak + 1 < r.size()) {
+      ti.analysed = peak + 1;
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "%zu samples after the force first reaches %.3g of its maximum (%.4g N at "
+                    "%.4g mm) excluded: yield, post-peak failure are outside the catalogue",
+                    r.size() - ti.analysed, fraction, r.force_N[peak], 1e3 * r.displacement_m[peak]);
+      ti.excluded_note = buf;
+    }
+  }
+  if (ti.analysed < 10) t.fail("file", "fewer than 10 samples to analyse in " + ti.file);
+  ti.segments = detect_segments(r.time_s, r.displacement_m, ti.analysed);
+}
+
+void read_tests(const Table& root, const DataFolder& data_folder, const Analysis& an, Series& s) {
+  const fs::path& data = data_folder.path;
+  const std::string& data_origin = data_folder.origin;
   std::set<std::string> test_ids;
-  const ReadOptions ro{skip};
+  const ReadOptions ro{an.skip_bad_rows};
   for (const Table& t : root.array_of_tables("test")) {
     TestInfo ti;
     ti.line = t.line_of("file");
@@ -227,35 +272,27 @@ Series read_series(const std::string& dir, const SeriesOptions& options) {
                          "; point elsewhere with `straw diagnose SERIES --data-dir DIR` or [series] data_dir)");
     if (!fs::is_regular_file(ti.file)) t.fail("file", "not a regular file: " + ti.file);
     ti.recording = read_recording(ti.file, ro);
-    const auto& r = ti.recording;
-    ti.analysed = r.size();
-    // Bending loads are positive; with no positive force no sample reaches `fraction` of the
-    // maximum below (the search read past the end).
-    const double fmax = *std::max_element(r.force_N.begin(), r.force_N.end());
-    if (!(fmax > 0))
-      t.fail("file", "the force is never positive in " + ti.file + " (maximum " +
-                         std::to_string(fmax) + " N): is the load recorded as negative?");
-    if (after_peak) {
-      const bool monotone = std::is_sorted(r.displacement_m.begin(), r.displacement_m.end());
-      // The first sample reaching `fraction` of the maximum (the maximum itself by default).
-      std::size_t peak = 0;
-      while (peak + 1 < r.size() && r.force_N[peak] < fraction * fmax) ++peak;
-      if (monotone && peak + 1 < r.size()) {
-        ti.analysed = peak + 1;
-        char buf[240];
-        std::snprintf(buf, sizeof buf,
-                      "%zu samples after the force first reaches %.3g of its maximum (%.4g N at "
-                      "%.4g mm) excluded: yield, post-peak failure are outside the catalogue",
-                      r.size() - ti.analysed, fraction, r.force_N[peak], 1e3 * r.displacement_m[peak]);
-        ti.excluded_note = buf;
-      }
-    }
-    if (ti.analysed < 10) t.fail("file", "fewer than 10 samples to analyse in " + ti.file);
-    ti.segments = detect_segments(r.time_s, r.displacement_m, ti.analysed);
+    analyse_recording(t, an, ti);
     s.tests_of_specimen[ti.specimen].push_back(s.tests.size());
     s.tests.push_back(std::move(ti));
   }
   if (s.tests.empty()) root.fail("test", "no [[test]] in the series");
+}
+
+}  // namespace
+
+Series read_series(const std::string& dir, const SeriesOptions& options) {
+  const fs::path folder(dir);
+  const std::string path = (folder / "series.toml").string();
+  auto cf = CaseFile::load(path);
+  cf->check_top_level({"series", "analysis", "specimen", "test"});
+  const Table root = cf->root();
+  Series s;
+  s.dir = dir;
+  const DataFolder data = read_series_table(root, folder, options, s);
+  const Analysis analysis = read_analysis(root, folder, options, s);
+  read_specimens(root, s);
+  read_tests(root, data, analysis, s);
   return s;
 }
 
