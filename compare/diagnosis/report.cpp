@@ -54,26 +54,25 @@ nlohmann::json read_diagnosis(const std::string& out) {
   return j;
 }
 
-// curves.csv: test_index,time_s,displacement_mm,force_N,baseline_N,final_N
+// curves.csv (write_diagnosis): test_index,time_s,displacement_mm,force_N,baseline_N,final_N,
+// through the shared CSV reader (errors name the file, line and column).
 CurveRows read_curves(const std::string& out, std::size_t ntests) {
   const std::string cpath = (fs::path(out) / "curves.csv").string();
-  std::ifstream cf(cpath);
-  if (!cf) throw InputError(cpath, 0, "", "cannot open");
+  const CsvTable table = read_csv(cpath);
+  std::array<std::size_t, 6> col{};
+  const std::array<const char*, 6> names{"test_index", "time_s",     "displacement_mm",
+                                         "force_N",    "baseline_N", "final_N"};
+  for (std::size_t k = 0; k < names.size(); ++k) col[k] = column_index(table, names[k], cpath);
   CurveRows rows(ntests);
-  std::string line;
-  int ln = 0;
-  while (std::getline(cf, line)) {
-    ++ln;
-    if (ln == 1) continue;
-    std::array<double, 6> v{};
-    std::istringstream ls(line);
-    std::string cell;
-    int k = 0;
-    while (std::getline(ls, cell, ',') && k < 6) v[k++] = std::strtod(cell.c_str(), nullptr);
-    if (k != 6) throw InputError(cpath, ln, "", "expected 6 fields");
-    const auto t = static_cast<std::size_t>(v[0]);
-    if (t >= ntests) throw InputError(cpath, ln, "test_index", "out of range");
-    rows[t].push_back({v[1], v[2], v[3], v[4], v[5]});
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const auto& v = table.rows[r];
+    const double index = v[col[0]];
+    if (!(index >= 0 && index < static_cast<double>(ntests) && index == std::floor(index)))
+      throw InputError(cpath, 0, "test_index",
+                       "data row " + std::to_string(r + 1) + ": " + std::to_string(index) +
+                           " is not the index of one of the " + std::to_string(ntests) +
+                           " tests of diagnosis.json");
+    rows[static_cast<std::size_t>(index)].push_back({v[col[1]], v[col[2]], v[col[3]], v[col[4]], v[col[5]]});
   }
   return rows;
 }

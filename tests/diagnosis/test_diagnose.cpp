@@ -142,6 +142,46 @@ TEST(Diagnose, CommandLineWritesJsonAndReport) {
 }
 
 
+// The report reads curves.csv through the shared CSV reader: the same report from the same files,
+// and a bad cell or test index is an error naming the file, the line or row, and the column.
+TEST(Diagnose, ReportReadsCurvesWithTheSharedCsvReader) {
+  const fs::path d = temp_dir("report_csv");
+  const Series s = synth_series("null", 31, 1, d / "series");
+  const Diagnosis dg = diagnose(s);
+  write_diagnosis(s, dg, (d / "out").string());
+  write_report((d / "out").string());
+  auto slurp = [](const fs::path& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  const std::string html = slurp(d / "out/report.html"), csv = slurp(d / "out/curves.csv");
+  write_report((d / "out").string());
+  EXPECT_EQ(slurp(d / "out/report.html"), html);
+
+  const std::string cpath = (d / "out/curves.csv").string();
+  auto expect_error = [&](const std::string& text, int line, const std::string& field) {
+    std::ofstream(cpath, std::ios::trunc) << text;
+    try {
+      write_report((d / "out").string());
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const straw::InputError& e) {
+      EXPECT_EQ(e.file(), cpath);
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  // Line 3 (the second data row): its force_N cell is text.
+  const std::size_t l2 = csv.find('\n') + 1, l3 = csv.find('\n', l2) + 1;
+  std::string bad = csv.substr(0, l3);
+  bad += "0,1,2,x,4,5\n";
+  expect_error(bad, 3, "force_N");
+  // Test index 7 of a series of 3 tests.
+  expect_error(csv.substr(0, l3) + "7,1,2,3,4,5\n", 0, "test_index");
+  // A column missing from the header.
+  expect_error("test_index,time_s,displacement_mm,force_N,baseline_N\n0,1,2,3,4\n", 1, "final_N");
+  fs::remove_all(d);
+}
+
 TEST(Diagnose, CommittedExamples) {
   // cases/recordings/synthetic_*: small series in the three formats; truth.json holds the answer.
   for (const char* name : {"synthetic_null_101", "synthetic_concealed_202", "synthetic_concealed_303"}) {
