@@ -2,8 +2,6 @@
 #include "compare/diagnosis/engine.h"
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "cases/src/parallel_for.h"
 #include "cases/src/results.h"
 
 namespace straw::diagnosis {
@@ -256,19 +255,11 @@ void ForwardSelection::fit_trials(const std::vector<std::string>& trial, std::ve
                                   std::vector<std::unique_ptr<SeriesModel>>& models) const {
   fits.assign(trial.size(), FitResult{});
   models.resize(trial.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next++) < trial.size();) {
-      auto ids = chosen_;
-      ids.push_back(trial[k]);
-      fits[k] = fit_with(s_, ids, current_.theta, *current_model_, beam_, o_.fit, models[k]);
-    }
-  };
-  const unsigned nt = std::max(1u, std::min<unsigned>(o_.threads, static_cast<unsigned>(trial.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  parallel_for(trial.size(), static_cast<int>(o_.threads), [&](std::size_t k) {
+    auto ids = chosen_;
+    ids.push_back(trial[k]);
+    fits[k] = fit_with(s_, ids, current_.theta, *current_model_, beam_, o_.fit, models[k]);
+  });
 }
 
 // A parameter that is a linear combination of the others is not identified by this series.

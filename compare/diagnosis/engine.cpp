@@ -8,10 +8,10 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_min.h>
 #include <stdexcept>
-#include <thread>
 #include <cstdio>
 #include <cstdlib>
 
+#include "cases/src/parallel_for.h"
 #include "compare/diagnosis/diagnose.h"
 #include "dem/bending_run.h"
 #include "compare/diagnosis/model.h"
@@ -240,21 +240,15 @@ struct Route {
 
   std::vector<EngineCurve> run(const std::vector<double>& E, const DemPhysics& p) const {
     std::vector<EngineCurve> C(s.tests.size());
-    std::atomic<std::size_t> next{0};
+    // Every test runs (its error kept in its own slot); the first failing test in series order is reported.
     std::vector<std::string> errors(s.tests.size());
-    auto work = [&] {
-      for (std::size_t j; (j = next++) < s.tests.size();) {
-        try {
-          C[j] = engine.run(s, j, E[s.tests[j].specimen], p, travel_of(j));
-        } catch (const std::exception& e) {
-          errors[j] = e.what();
-        }
+    parallel_for(s.tests.size(), static_cast<int>(threads), [&](std::size_t j) {
+      try {
+        C[j] = engine.run(s, j, E[s.tests[j].specimen], p, travel_of(j));
+      } catch (const std::exception& e) {
+        errors[j] = e.what();
       }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned q = 1; q < std::max(1u, threads); ++q) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
+    });
     for (std::size_t j = 0; j < s.tests.size(); ++j)
       if (!errors[j].empty()) throw std::runtime_error("DEM route, test " + s.tests[j].id + ": " + errors[j]);
     return C;

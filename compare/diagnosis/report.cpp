@@ -1,9 +1,7 @@
 // The HTML report of a diagnosis, drawn from DIR/diagnosis.json and DIR/curves.csv only, so that
 // it can be rebuilt without re-running the diagnosis (`straw diagnose-report DIR`).
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <thread>
 #include <tuple>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 
 #include "cases/src/case_file.h"
 #include "compare/diagnosis/diagnose.h"
+#include "cases/src/parallel_for.h"
 #include "cases/src/plot.h"
 #include "cases/src/results.h"
 
@@ -258,15 +257,9 @@ void write_report(const std::string& out) {
   write_mismatch(h, j);
   write_selection_and_input(h, j);
   h << "<h2>Curves and residuals</h2><div class=\"plots\">";
-  // Two gnuplot processes at a time (the plots are independent).
+  // Two gnuplot processes at a time (the plots are independent; each test fills its own two slots).
   std::vector<std::string> svg(2 * ntests);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t t; (t = next++) < ntests;) std::tie(svg[2 * t], svg[2 * t + 1]) = curve_svgs(j, rows, t);
-  };
-  std::thread helper(work);
-  work();
-  helper.join();
+  parallel_for(ntests, 2, [&](std::size_t t) { std::tie(svg[2 * t], svg[2 * t + 1]) = curve_svgs(j, rows, t); });
   for (const auto& v : svg) h << "<div>" << v << "</div>";
   h << "</div></body></html>\n";
   write_file_atomic((fs::path(out) / "report.html").string(), h.str());

@@ -182,6 +182,27 @@ TEST(Diagnose, ReportReadsCurvesWithTheSharedCsvReader) {
   fs::remove_all(d);
 }
 
+// The candidate fits of a step run on a shared parallel-for, each into its own slot: the diagnosis
+// is bitwise the same whatever the thread count (only its wall time differs).
+TEST(Diagnose, SameResultForAnyThreadCount) {
+  const fs::path d = temp_dir("threads");
+  const Series s = synth_series("viscoelasticity", 23, 2, d / "series");
+  std::string first;
+  for (unsigned threads : {1u, 2u, 3u}) {
+    DiagnoseOptions o;
+    o.threads = threads;
+    nlohmann::json j = diagnosis_json(s, diagnose(s, o));
+    j.erase("seconds");
+    if (first.empty()) {
+      first = j.dump();
+      EXPECT_EQ(j["missing_physics"], nlohmann::json::array({"viscoelasticity"}));
+    } else {
+      EXPECT_EQ(j.dump(), first) << threads << " threads";
+    }
+  }
+  fs::remove_all(d);
+}
+
 TEST(Diagnose, CommittedExamples) {
   // cases/recordings/synthetic_*: small series in the three formats; truth.json holds the answer.
   for (const char* name : {"synthetic_null_101", "synthetic_concealed_202", "synthetic_concealed_303"}) {
