@@ -1,6 +1,7 @@
 // What the mechanism forms share (internal to compare/diagnosis/mechanisms/ and model.cpp): coarse
 // facts about a series that starting values and ranges are scaled by, counts of the experiments a
 // series holds (which physics it can show), and one factory per form (registry.cpp lists them).
+// common.cpp also defines model.h's parameter transforms and midspan surface strain.
 #pragma once
 
 #include <memory>
