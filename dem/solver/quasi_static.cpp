@@ -217,37 +217,126 @@ double QuasiStaticSolver::evaluate(bool with_tangent) {
 }
 
 /// Bond interfaces, total co-rotated form.
+namespace {
+
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+/// A body's pose: centre, orientation and its rotation matrix.
+struct Pose {
+  Vec3 x;
+  Quat q;
+  Mat3 R;
+};
+
+/// The loads of one interface on its bodies (force and moment on a, then on b) at the bodies'
+/// poses, and the co-rotated frame and displacement there: u = (R_f^T (c_b - c_a), R_f^T phi), phi
+/// the relative rotation since formation, the frame halfway between the bodies' rotations.
+struct InterfaceLoads {
+  Vec12 on_bodies;
+  Quat frame;
+  Vec6 displacement;
+};
+
+InterfaceLoads interface_loads(const BondInterface& f, const Quat& formation_a, const Quat& formation_b,
+                               const Pose& a, const Pose& b) {
+  const Quat dqa = a.q * formation_a.conjugate(), dqb = b.q * formation_b.conjugate();
+  const Vec3 phi = log_rotation(dqb * dqa.conjugate());  // relative rotation since formation
+  InterfaceLoads out;
+  out.frame = (exp_rotation(0.5 * phi) * dqa).normalized();
+  const Mat3 Rf = out.frame.toRotationMatrix();
+  const Vec3 ca = a.x + a.R * f.centre_a, cb = b.x + b.R * f.centre_b;
+  const Vec3 c = 0.5 * (ca + cb), ra = c - a.x, rb = c - b.x;
+  out.displacement << Rf.transpose() * (cb - ca), Rf.transpose() * phi;
+  const Vec6 load = -(f.stiffness * out.displacement);
+  const Vec3 F = Rf * load.head<3>(), M = Rf * load.tail<3>();
+  out.on_bodies << -F, -(ra.cross(F) + M), F, rb.cross(F) + M;
+  return out;
+}
+
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+
+/// The material tangent G^T (R K R^T) G: the interface's stiffness, turned with its frame, on the
+/// bodies' motions at the lever arms ra, rb (loads' own rotation and lever-arm changes left out).
+Mat12 material_tangent(const BondInterface& f, const Mat3& Rf, const Vec3& ra, const Vec3& rb) {
+  Mat6 Rw = Mat6::Zero();
+  Rw.block<3, 3>(0, 0) = Rf;
+  Rw.block<3, 3>(3, 3) = Rf;
+  const Mat6 Kw = Rw * f.stiffness * Rw.transpose();
+  Eigen::Matrix<double, 6, 12> G = Eigen::Matrix<double, 6, 12>::Zero();  // d(u) = G (dq_a, dq_b)
+  G.block<3, 3>(0, 0) = -Mat3::Identity();
+  G.block<3, 3>(0, 3) = skew(ra);
+  G.block<3, 3>(0, 6) = Mat3::Identity();
+  G.block<3, 3>(0, 9) = -skew(rb);
+  G.block<3, 3>(3, 3) = -Mat3::Identity();
+  G.block<3, 3>(3, 9) = Mat3::Identity();
+  return G.transpose() * Kw * G;
+}
+
+/// The consistent tangent, K = -d(loads)/d(x_a, theta_a, x_b, theta_b).  Translations enter the
+/// loads linearly (u_t by -/+ R_f^T dx, both lever arms by dx/2): exact columns; rotations (the log
+/// map, the half-way frame, the rotated centres) by forward differences of the same loads, each
+/// rotation perturbed as apply_step moves it.
+Mat12 consistent_tangent(const BondInterface& f, const Quat& formation_a, const Quat& formation_b, const Pose& pa,
+                         const Pose& pb, const InterfaceLoads& L, const Mat3& Rf, const Vec3& ra, const Vec3& rb) {
+  Mat12 KT;
+  const Vec3 F = -L.on_bodies.head<3>();
+  const Eigen::Matrix<double, 6, 3> dload_du_t = -f.stiffness.leftCols<3>();
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = Vec3::Unit(i);
+      const double s = side == 0 ? -1.0 : 1.0;  // d(c_b - c_a) = s e
+      const Vec6 dl = dload_du_t * (Rf.transpose() * (s * e));
+      const Vec3 dF = Rf * dl.head<3>(), dM = Rf * dl.tail<3>();
+      const Vec3 dra = side == 0 ? Vec3(-0.5 * e) : Vec3(0.5 * e), drb = side == 0 ? Vec3(0.5 * e) : Vec3(-0.5 * e);
+      Vec12 d;
+      d << -dF, -(dra.cross(F) + ra.cross(dF) + dM), dF, drb.cross(F) + rb.cross(dF) + dM;
+      KT.col(6 * side + i) = -d;
+    }
+  const double ht = 1e-7;  // rad
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < 3; ++i) {
+      Pose qa = pa, qb = pb;
+      Pose& moved = side == 0 ? qa : qb;
+      moved.q = (exp_rotation(ht * Vec3::Unit(i)) * moved.q).normalized();
+      moved.R = moved.q.toRotationMatrix();
+      KT.col(6 * side + 3 + i) = -(interface_loads(f, formation_a, formation_b, qa, qb).on_bodies - L.on_bodies) / ht;
+    }
+  return KT;
+}
+
+/// Whether the loads' geometric terms (their moment |M| + |F| (|ra| + |rb|), per radian) reach 1e-3
+/// of the interface's weakest rotational stiffness: below, the material tangent's Newton steps
+/// still contract the residual by ~1000x per iteration (and cost a sixth of the consistent one's).
+bool geometric_terms_matter(const BondInterface& f, const InterfaceLoads& L, const Vec3& ra, const Vec3& rb) {
+  const double k_rot = f.stiffness.diagonal().tail<3>().minCoeff();
+  const double geometric = L.on_bodies.segment<3>(3).norm() + L.on_bodies.head<3>().norm() * (ra.norm() + rb.norm());
+  return geometric > 1e-3 * k_rot;
+}
+
+}  // namespace
+
 void QuasiStaticSolver::add_bond_interfaces(bool with_tangent) {
   for (std::size_t k = 0; k < interfaces_.size(); ++k) {
     BondInterface& f = interfaces_[k];
     const RigidBody& A = s_.bodies[f.body_a];
     const RigidBody& B = s_.bodies[f.body_b];
-    const Quat dqa = A.q * q_formation_[f.body_a].conjugate(), dqb = B.q * q_formation_[f.body_b].conjugate();
-    const Vec3 phi = log_rotation(dqb * dqa.conjugate());  // relative rotation since formation
-    f.frame = (exp_rotation(0.5 * phi) * dqa).normalized();
-    const Mat3 Rf = f.frame.toRotationMatrix();
-    const Vec3 ca = A.x + R_[f.body_a] * f.centre_a, cb = B.x + R_[f.body_b] * f.centre_b;
-    const Vec3 c = 0.5 * (ca + cb), ra = c - A.x, rb = c - B.x;
-    f.displacement << Rf.transpose() * (cb - ca), Rf.transpose() * phi;
-    const Vec6 load = -(f.stiffness * f.displacement);
-    const Vec3 F = Rf * load.head<3>(), M = Rf * load.tail<3>();
-    residual_.segment<3>(6 * f.body_b) += F;
-    residual_.segment<3>(6 * f.body_b + 3) += rb.cross(F) + M;
-    residual_.segment<3>(6 * f.body_a) -= F;
-    residual_.segment<3>(6 * f.body_a + 3) -= ra.cross(F) + M;
+    const Quat& qfa = q_formation_[f.body_a];
+    const Quat& qfb = q_formation_[f.body_b];
+    const Pose pa{A.x, A.q, R_[f.body_a]}, pb{B.x, B.q, R_[f.body_b]};
+    const InterfaceLoads L = interface_loads(f, qfa, qfb, pa, pb);
+    f.frame = L.frame;
+    f.displacement = L.displacement;
+    residual_.segment<6>(6 * f.body_a) += L.on_bodies.head<6>();
+    residual_.segment<6>(6 * f.body_b) += L.on_bodies.tail<6>();
     if (!with_tangent) continue;
-    Mat6 Rw = Mat6::Zero();
-    Rw.block<3, 3>(0, 0) = Rf;
-    Rw.block<3, 3>(3, 3) = Rf;
-    const Mat6 Kw = Rw * f.stiffness * Rw.transpose();
-    Eigen::Matrix<double, 6, 12> G = Eigen::Matrix<double, 6, 12>::Zero();  // d(u) = G (dq_a, dq_b)
-    G.block<3, 3>(0, 0) = -Mat3::Identity();
-    G.block<3, 3>(0, 3) = skew(ra);
-    G.block<3, 3>(0, 6) = Mat3::Identity();
-    G.block<3, 3>(0, 9) = -skew(rb);
-    G.block<3, 3>(3, 3) = -Mat3::Identity();
-    G.block<3, 3>(3, 9) = Mat3::Identity();
-    const Eigen::Matrix<double, 12, 12> KT = G.transpose() * Kw * G;
+    // The material tangent leaves out the loads' own rotation and lever-arm changes; at large
+    // deflections with axial force (friction at the supports) Newton then contracted by only ~0.95
+    // per iteration and needed thousands of iterations per increment: the consistent one there.
+    const Mat3 Rf = f.frame.toRotationMatrix();
+    const Vec3 ca = pa.x + pa.R * f.centre_a, cb = pb.x + pb.R * f.centre_b;
+    const Vec3 c = 0.5 * (ca + cb), ra = c - pa.x, rb = c - pb.x;
+    const Mat12 KT = geometric_terms_matter(f, L, ra, rb) ? consistent_tangent(f, qfa, qfb, pa, pb, L, Rf, ra, rb)
+                                                          : material_tangent(f, Rf, ra, rb);
     tangent_->add(f.body_a, KT.block<6, 6>(0, 0));
     tangent_->add(f.body_b, KT.block<6, 6>(6, 6));
     tangent_->add(tangent_->interface_blocks[k][0], KT.block<6, 6>(0, 6));

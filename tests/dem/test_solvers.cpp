@@ -278,6 +278,32 @@ TEST(QuasiStatic, FrictionlessStrawWithFreeDirectionsConverges) {
   EXPECT_LT(y_drift, 1e-9);
 }
 
+TEST(QuasiStatic, LargeDeflectionWithSupportFrictionConvergesAtNewtonsRate) {
+  // The diagnosis's DEM route at its largest test: an axis straw on a 70 mm span bent to 1.5 %
+  // surface strain (2.8 mm) and unloaded, with friction at the supports.  The loaded bonds' own
+  // rotation and lever arms must be in the tangent: with the material tangent alone Newton
+  // contracted by ~0.95 per iteration and took 5 000-10 000 iterations in one increment.
+  DemBendingCase c = with_method(load_dem_bending_case(source("cases/paper/bending.toml")), "quasi_static");
+  c = with_straw_steel_friction(c, 0.3, 0.0);
+  c = with_topology(c, "axis");
+  c = with_straw_contact_shear_modulus(c, 10e9);
+  c = with_straw_steel_hertz_radius(c, 4.34e-3 / 2);
+  c.rig.span_m = 70e-3;
+  const double EI = 2e9 * M_PI / 4 * (std::pow(2.17e-3, 4) - std::pow(1.75e-3, 4));  // E 2 GPa, D 4.34 mm, t 0.42 mm
+  c.bond = bond_parameters_for_beam(c, EI, 12.0 * EI / (0.01 * 70e-3 * 70e-3));
+  c.bond.critical_normal_stress_Pa = 1e15;
+  c.bond.critical_shear_stress_Pa = 1e15;
+  const double travel = 2.8e-3;
+  c.evaluation.deflection_m = travel / 1.2;
+  c = with_quasi_static_increment(c, travel / 50.0);
+  c = with_max_indenter_travel(c, 20.0 * travel + 2e-3);
+  c = with_unloading(c);
+  const DemBendingResult r = run_dem_bending_test(c);
+  ASSERT_GT(r.unloading_from, 0u) << "the run did not reach the unloading";
+  EXPECT_LE(r.newton_iterations_max, 60) << "some increment needed cutting (" << r.increments << " increments)";
+  EXPECT_LE(r.newton_iterations_total, 12 * r.increments) << r.increments << " increments";
+}
+
 // ---- Density scaling -------------------------------------------------------------------------
 
 TEST(DensityScaling, ChangesThePathNotTheStaticAnswer) {
