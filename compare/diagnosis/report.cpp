@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cases/src/case_file.h"
+#include "cases/src/format.h"
 #include "compare/diagnosis/diagnose.h"
 #include "cases/src/parallel_for.h"
 #include "cases/src/plot.h"
@@ -22,15 +23,7 @@ namespace {
 /// `prec` significant digits (4 by default); large figures (BIC, log L) keep their integer digits.
 std::string fmt(double v, int prec = 4) {
   if (!std::isfinite(v)) return "-";
-  std::ostringstream s;
-  if (std::abs(v) >= 1e4 && std::abs(v) < 1e12) {
-    s << std::fixed;
-    s.precision(0);
-  } else {
-    s.precision(prec);
-  }
-  s << v;
-  return s.str();
+  return std::abs(v) >= 1e4 && std::abs(v) < 1e12 ? format_fixed(v, 0) : format_significant(v, prec);
 }
 
 std::string jnum(const nlohmann::json& v, int prec = 4) {
