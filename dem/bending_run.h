@@ -72,8 +72,8 @@ struct DemPrediction {
   // time: point loads at midspan and the supports' inner edges read exactly at those points, the
   // same read by the rig's interpolation between unit centres, the supports' vertical contact loads
   // where they act with a point indenter, the same with their axial forces (friction, a rounded
-  // edge's slope) at their lever below the axis, every contact's load (the last state's, statics in the unloaded geometry; the
-  // prediction takes it in the loaded one).  0 when the straw is no chain (fully bonded).
+  // edge's slope) at their lever below the axis, every contact's load (the last state's, statics in the unloaded
+  // geometry; the prediction takes it in the loaded one).  0 when the straw is no chain (fully bonded).
   std::vector<double> chain_deflection_m;
   double predicted_chain_slope_N_per_m = 0;
   double predicted_chain_E_eq6_Pa = 0;

@@ -35,9 +35,11 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
   if (!out.empty()) write_dem_run(r, out);
   const int per_interface = r.bonds_per_interface.empty() ? 0 : r.bonds_per_interface[r.bonds_per_interface.size() / 2];
   if (r.method == "quasi_static")
-    std::printf("%s: topology %s, %ld bonds (%d per middle interface), quasi-static, %ld increments, %ld Newton iterations, %.3f s\n",
-                path.c_str(), r.topology.c_str(), r.bonds_total, per_interface, r.increments, r.newton_iterations_total,
-                r.wall_s);
+    std::printf(
+        "%s: topology %s, %ld bonds (%d per middle interface), quasi-static, %ld increments, %ld Newton iterations, "
+        "%.3f s\n",
+        path.c_str(), r.topology.c_str(), r.bonds_total, per_interface, r.increments, r.newton_iterations_total,
+        r.wall_s);
   else
     std::printf("%s: topology %s, %ld bonds (%d per middle interface), dt = %.3g s, %ld steps, %.2f s\n", path.c_str(),
                 r.topology.c_str(), r.bonds_total, per_interface, r.dt_s, r.steps, r.wall_s);
@@ -86,7 +88,8 @@ void bench_run(const DemBendingCase& c, const std::string& label) {
   const DemBendingResult r = rig.run({});
   const double t2 = thread_cpu_s();
   const std::string work = r.method == "quasi_static"
-                               ? std::to_string(r.increments) + " increments, " + std::to_string(r.newton_iterations_total) + " Newton iterations"
+                               ? std::to_string(r.increments) + " increments, " +
+                                     std::to_string(r.newton_iterations_total) + " Newton iterations"
                                : std::to_string(r.steps) + " steps";
   std::printf("  %-26s setup %7.4f s  run %8.4f s  total %8.4f s  (%s)  E_eq6 %.5g GPa, indenter %.5g GPa\n",
               label.c_str(), t1 - t0, t2 - t1, t2 - t0, work.c_str(), r.E_eq6_Pa * 1e-9, r.E_eq6_indenter_Pa * 1e-9);
@@ -102,7 +105,8 @@ void bench(const std::string& path, long steps, bool full) {
     DemBendingCase c = base;
     c.model.topology = t;
     for (const char* evaluation : {"per_bond", "interface"}) {
-      const BenchLine b = bench_steps(with_bond_evaluation(c, evaluation), t == Topology::fully_bonded ? steps / 10 : steps);
+      const BenchLine b =
+          bench_steps(with_bond_evaluation(c, evaluation), t == Topology::fully_bonded ? steps / 10 : steps);
       const double rate = b.steps / b.seconds;
       // per_bond: every bond is updated every step; interface: each summed interface once per step
       // (what it replaces: bonds x steps), the rest bond by bond.
@@ -129,18 +133,21 @@ void register_commands(CLI::App& app, CLI::App& bench_app) {
   cmd->add_option("case", case_path, "case file (TOML)")->required();
   cmd->add_option("--out", out_dir, "output folder (force_displacement.csv, summary.json, vtk/dem.pvd: ParaView)");
   cmd->add_flag("--rig-speed", rig_speed, "load at the rig's speed ([rig] speed_mm_per_min), e.g. 10 mm/min");
-  cmd->add_option("--speed-scale", speed_scale, "multiply the loading speed (rate studies)")->check(CLI::PositiveNumber);
+  cmd->add_option("--speed-scale", speed_scale, "multiply the loading speed (rate studies)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", quiet, "no progress line");
   cmd->add_option("--threads", threads, "threads for the bond update (results identical for any count)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bond-evaluation", bond_evaluation,
                   "override [dem.solver] bond_evaluation: per_bond (every bond every step) or interface")
       ->check(CLI::IsMember({"per_bond", "interface"}));
-  cmd->add_option("--method", method, "override [dem.solver] method: explicit (in time) or quasi_static (equilibrium per increment)")
+  cmd->add_option("--method", method,
+                  "override [dem.solver] method: explicit (in time) or quasi_static (equilibrium per increment)")
       ->check(CLI::IsMember({"explicit", "quasi_static"}));
   static bool force = false;
   cmd->add_flag("--force", force, "run even when the estimate exceeds the machine's memory or an hour");
-  cmd->callback([] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet, threads, bond_evaluation, method, force); });
+  cmd->callback(
+      [] { run_case(case_path, out_dir, rig_speed, speed_scale, quiet, threads, bond_evaluation, method, force); });
 
   auto* b = bench_app.add_subcommand("dem", "DEM engine: steps/s and bond updates/s");
   static std::string bench_case = "cases/paper/bending.toml";

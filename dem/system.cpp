@@ -71,7 +71,8 @@ double largest_sphere_motion(const std::vector<RigidBody>& bodies, const std::ve
 bool System::candidates_stale() const {
   const double moved = largest_sphere_motion(bodies, ref_x_, ref_q_, body_extent_);
   double wall_moved = 0;
-  for (std::size_t w = 0; w < walls.size(); ++w) wall_moved = std::max(wall_moved, (walls[w].origin - ref_wall_[w]).norm());
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    wall_moved = std::max(wall_moved, (walls[w].origin - ref_wall_[w]).norm());
   // Two spheres may approach each other by 2 x moved; a sphere and a wall by moved + wall_moved.
   return 2 * moved + wall_moved >= skin_;
 }
@@ -188,7 +189,8 @@ void System::sphere_forces() {
     const Vec3 v_rel = (a.v + a.w.cross(arm_a)) - (b.v + b.w.cross(arm_b));
     const double Rs = si.radius * sj.radius / (si.radius + sj.radius);
     const double ms = a.mass * b.mass / (a.mass + b.mass);
-    const ContactForce f = sphere_sphere->compute(overlap, n, v_rel, a.w - b.w, Rs, ms, si.radius, dt, pair_history_[k]);
+    const ContactForce f =
+        sphere_sphere->compute(overlap, n, v_rel, a.w - b.w, Rs, ms, si.radius, dt, pair_history_[k]);
     F_[si.body] += f.force;
     T_[si.body] += arm_a.cross(f.force) + f.rolling_torque;
     F_[sj.body] -= f.force;

@@ -39,7 +39,8 @@ std::string script(const Plot& p, const std::string& terminal, const std::string
       s << "set object rect from " << m.from << ", graph 0 to " << m.to
         << ", graph 1 behind fillcolor rgb '#e8eef8' fillstyle solid 1.0 noborder\n";
     else
-      s << "set arrow from " << m.from << ", graph 0 to " << m.from << ", graph 1 nohead dashtype 3 lw 1.5 lc rgb '#555555'\n";
+      s << "set arrow from " << m.from << ", graph 0 to " << m.from
+        << ", graph 1 nohead dashtype 3 lw 1.5 lc rgb '#555555'\n";
     if (!m.label.empty())
       s << "set label " << quote(m.label) << " at " << (m.band ? 0.5 * (m.from + m.to) : m.from)
         << ", graph 0.96 center front noenhanced font ',10'\n";

@@ -70,8 +70,8 @@ void check_run_budget(const std::string& file, const RunEstimate& e, bool force,
       << format_duration(limits.seconds) << ")";
   if (too_long && too_big) o << " and ";
   if (too_big)
-    o << (too_long ? "to need " : "the run is estimated to need ") << format_bytes(e.memory_bytes) << " of memory (this machine has "
-      << format_bytes(limits.memory_bytes) << ")";
+    o << (too_long ? "to need " : "the run is estimated to need ") << format_bytes(e.memory_bytes)
+      << " of memory (this machine has " << format_bytes(limits.memory_bytes) << ")";
   o << "; estimate: " << e.what << ". ";
   const std::string key = too_long ? e.time_key : e.memory_key;
   if (!key.empty()) o << "Change " << key << ", or run";

@@ -110,7 +110,9 @@ struct BenchOptions {
 
 void run_bench(const BenchOptions& b) {
   namespace fs = std::filesystem;
-  const std::string out = b.out_dir.empty() ? (fs::temp_directory_path() / ("straw-bench-calibrate-" + std::to_string(::getpid()))).string() : b.out_dir;
+  const std::string out =
+      b.out_dir.empty() ? (fs::temp_directory_path() / ("straw-bench-calibrate-" + std::to_string(::getpid()))).string()
+                        : b.out_dir;
   if (fs::exists(out + "/sensitivity/runs") || fs::exists(out + "/calibrate/bbd/runs"))
     throw std::runtime_error(out + " already holds runs: a benchmark needs an empty folder");
   PipelineOptions o;
@@ -157,7 +159,8 @@ void run_bench(const BenchOptions& b) {
 void register_commands(CLI::App& app, CLI::App& bench) {
   {
     auto o = std::make_shared<AnovaOptions>();
-    CLI::App* a = app.add_subcommand("anova", "Quadratic response surface (Eq. 9) and ANOVA (Table 5) of a design table");
+    CLI::App* a =
+        app.add_subcommand("anova", "Quadratic response surface (Eq. 9) and ANOVA (Table 5) of a design table");
     a->add_option("table", o->table, "CSV: run, factor columns (actual units), response column")->required();
     a->add_option("--transform", o->transform, "none | sqrt | log | log10 | power:LAMBDA");
     a->add_option("--shift", o->shift, "constant added to the response before the transform");
@@ -191,13 +194,15 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   {
     auto o = std::make_shared<PipelineOptions>();
     auto c = std::make_shared<CalibrateOptions>();
-    CLI::App* cmd = app.add_subcommand("calibrate", "Solve the BBD regression for a target modulus, validate, propagate the scatter");
+    CLI::App* cmd = app.add_subcommand(
+        "calibrate", "Solve the BBD regression for a target modulus, validate, propagate the scatter");
     add_pipeline_options(cmd, *o, "results/calibrate");
     cmd->add_option("--target-GPa", c->target_GPa, "target modulus (default: the case file's target_GPa)");
     cmd->add_option("--sd-GPa", c->target_sd_GPa, "its standard deviation over the stems (default: target_sd_GPa)");
     cmd->add_option("--bbd", c->bbd_dir, "folder of the BBD sweep (default: OUT/bbd; stored runs are reused)");
     cmd->add_flag_callback("--no-validate", [c] { c->validate = false; }, "skip the validation runs");
-    cmd->add_option("--route", c->route, "regression (BBD, the paper's) | closed-form (the model's bond network as a beam, no sweep)")
+    cmd->add_option("--route", c->route,
+                    "regression (BBD, the paper's) | closed-form (the model's bond network as a beam, no sweep)")
         ->check(CLI::IsMember({"regression", "closed-form"}));
     cmd->callback([o, c] {
       o->distribution = distribution();
@@ -207,7 +212,8 @@ void register_commands(CLI::App& app, CLI::App& bench) {
   }
   {
     auto b = std::make_shared<BenchOptions>();
-    CLI::App* c = bench.add_subcommand("calibrate", "The whole paper reproduction: Table 2 sweep, BBD, analysis, solving, validation");
+    CLI::App* c = bench.add_subcommand(
+        "calibrate", "The whole paper reproduction: Table 2 sweep, BBD, analysis, solving, validation");
     c->add_option("--case", b->case_path, "case file");
     c->add_option("--out", b->out_dir, "empty output folder (default: a new temporary folder)");
     c->add_option("--model", b->model, "dem | synthetic")->check(CLI::IsMember({"dem", "synthetic"}));

@@ -103,9 +103,10 @@ ClosedFormRoute dem_closed_form_route(const std::string& case_path) {
       const double contact_m = deflection_at_force(res.indenter_displacement_m, res.force_N, F_t) -
                                deflection_at_force(res.centreline_deflection_m, res.force_N, F_t);
       if (!(S > contact_m))
-        throw std::runtime_error("closed-form route: at the target's force " + std::to_string(F_t) +
-                                 " N the straw-steel contacts alone travel " + std::to_string(contact_m * 1e3) +
-                                 " mm, more than the evaluation deflection: no bond network reaches the target at the indenter");
+        throw std::runtime_error(
+            "closed-form route: at the target's force " + std::to_string(F_t) +
+            " N the straw-steel contacts alone travel " + std::to_string(contact_m * 1e3) +
+            " mm, more than the evaluation deflection: no bond network reaches the target at the indenter");
       chain_target_Pa = modulus_eq6(F_t / (S - contact_m), L, I);
     }
     const double predicted = modulus_eq6(beam.discrete_chain_slope_N_per_m(L, dem::unit_count(c)), L, I);

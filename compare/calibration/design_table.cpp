@@ -58,9 +58,11 @@ DesignTable parse_design_table(const std::string& text, const std::string& name,
       } else {
         resp_col = static_cast<int>(header.size()) - 1;
       }
-      if (resp_col == id_col) throw InputError(name, line_no, header[resp_col], "the run-label column cannot be the response");
+      if (resp_col == id_col)
+        throw InputError(name, line_no, header[resp_col], "the run-label column cannot be the response");
       for (std::size_t c = 0; c < header.size(); ++c)
-        if (static_cast<int>(c) != id_col && static_cast<int>(c) != resp_col) factor_cols.push_back(static_cast<int>(c));
+        if (static_cast<int>(c) != id_col && static_cast<int>(c) != resp_col)
+          factor_cols.push_back(static_cast<int>(c));
       if (factor_cols.empty())
         throw InputError(name, line_no, "", "the header has no factor columns (need factors and a response)");
       continue;

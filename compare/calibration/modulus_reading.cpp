@@ -61,7 +61,8 @@ double modulus_Pa(const dem::DemBendingCase& c, const dem::DemBendingResult& r, 
   const auto& x = reads_indenter(reading) ? r.indenter_displacement_m : r.centreline_deflection_m;
   const double I = annulus_second_moment(c.specimen.outer_diameter_m, c.specimen.wall_thickness_m);
   if (x.empty() || !(*std::max_element(x.begin(), x.end()) >= S))
-    throw std::runtime_error(std::string("the ") + (reads_indenter(reading) ? "indenter travel" : "centreline deflection") +
+    throw std::runtime_error(std::string("the ") +
+                             (reads_indenter(reading) ? "indenter travel" : "centreline deflection") +
                              " does not reach " + std::to_string(S * 1e3) + " mm");
   if (reading == ModulusReading::indenter_secant || reading == ModulusReading::centreline_secant)
     return modulus_eq6(force_at_deflection(x, r.force_N, S) / S, c.rig.span_m, I);  // Eq. 6 as the secant F / S
@@ -85,7 +86,8 @@ ReadingRun run_for_readings(const dem::DemBendingCase& c, bool need_centreline) 
     try {
       return {w, dem::run_dem_bending_test(w, dem::RunOptions{}), e.what()};
     } catch (const std::exception& e2) {
-      throw std::runtime_error(std::string(e.what()) + "; loaded again to 0.1 x the evaluation deflection: " + e2.what());
+      throw std::runtime_error(std::string(e.what()) +
+                               "; loaded again to 0.1 x the evaluation deflection: " + e2.what());
     }
   }
 }

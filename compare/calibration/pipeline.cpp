@@ -71,8 +71,13 @@ nlohmann::json quality_warnings(const std::vector<DesignRun>& design, const std:
     const double ke = d.value("kinetic_energy_ratio", 0.0), r2 = d.value("r_squared", 1.0);
     const int broken = d.value("broken_bonds", 0);
     if (ke > 0.1 || r2 < 0.99 || broken > 0)
-      w.push_back({{"run", design[i].id}, {"kinetic_energy_ratio", ke}, {"r_squared", r2}, {"broken_bonds", broken},
-                   {"why", "not a clean quasi-static elastic response (KE/bond energy > 0.1, fit R^2 < 0.99 or broken bonds)"}});
+      w.push_back(
+          {{"run", design[i].id},
+           {"kinetic_energy_ratio", ke},
+           {"r_squared", r2},
+           {"broken_bonds", broken},
+           {"why",
+            "not a clean quasi-static elastic response (KE/bond energy > 0.1, fit R^2 < 0.99 or broken bonds)"}});
   }
   return w;
 }
@@ -739,10 +744,11 @@ CalibrationRun regression_route(const PipelineOptions& o, const CalibrateOptions
       result["refined"] =
           refine_with_model(o, s, fit, picked, result["validation"]["picked"]["E_GPa"].get<double>(), target, model);
   }
-  result["closed_form_route"] =
-      route ? nlohmann::json{{"status", c.validate ? "validated above as run 'closed-form'" : "not validated (--no-validate)"},
-                             {"description", route->description}}
-            : nlohmann::json{{"status", "the " + o.model + " model has no closed-form route"}};
+  result["closed_form_route"] = route
+                                    ? nlohmann::json{{"status", c.validate ? "validated above as run 'closed-form'"
+                                                                           : "not validated (--no-validate)"},
+                                                     {"description", route->description}}
+                                    : nlohmann::json{{"status", "the " + o.model + " model has no closed-form route"}};
   result["model"] = o.model;
   run.text = calibration_text(result, o, s, fit, picked, target, sd, surface.points);
   return run;

@@ -425,7 +425,8 @@ void add_fit_statistics(ResponseSurfaceFit& fit, const DesignTable& table, const
       press += e * e;
     }
     if (lev1 >= 0) {
-      const std::string why = "run " + table.run_ids[lev1] + " has leverage 1: its deleted residual (PRESS) is undefined";
+      const std::string why =
+          "run " + table.run_ids[lev1] + " has leverage 1: its deleted residual (PRESS) is undefined";
       fit.press = fit.pred_r_squared = MaybeValue::none(why);
       fit.notes.push_back(why);
     } else {
@@ -832,7 +833,8 @@ void recommend_power(BoxCoxResult& r, double best) {
   } else {
     double pick = std::numeric_limits<double>::quiet_NaN();
     for (double s : standard)
-      if (s >= r.lambda_ci_low && s <= r.lambda_ci_high && (std::isnan(pick) || std::fabs(s - best) < std::fabs(pick - best)))
+      if (s >= r.lambda_ci_low && s <= r.lambda_ci_high &&
+          (std::isnan(pick) || std::fabs(s - best) < std::fabs(pick - best)))
         pick = s;
     if (std::isnan(pick)) pick = std::round(best * 100) / 100;
     r.recommended_lambda = pick;

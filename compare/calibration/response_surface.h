@@ -84,7 +84,8 @@ struct ResponseSurfaceFit {
   std::vector<double> vif;             // variance inflation per non-intercept term
   std::vector<double> coefficients_actual;  // same term order, actual factor units
 
-  std::vector<AnovaRow> anova_partial;     // Type III (Design-Expert's default): Model, terms, Residual, LoF, Pure error, Cor Total
+  std::vector<AnovaRow>
+      anova_partial;  // Type III (Design-Expert's default): Model, terms, Residual, LoF, Pure error, Cor Total
   std::vector<AnovaRow> anova_sequential;  // Type I in term order
   double ss_total = 0, ss_residual = 0, ss_model = 0, ss_pure_error = 0;
   int df_residual = 0, df_pure_error = 0;

@@ -47,8 +47,8 @@ std::string list_subcommands(CLI::App* a) {
 /// A usage error found before CLI11 parses: message on stderr, the exit code of usage errors.
 int usage_error(const CLI::App* a, const std::string& what) {
   std::cerr << command_path(a) << ": usage error: " << what << "\n"
-            << "Run `" << command_path(a) << " --help` for the " << (a->get_subcommands({}).empty() ? "options" : "commands")
-            << ".\n";
+            << "Run `" << command_path(a) << " --help` for the "
+            << (a->get_subcommands({}).empty() ? "options" : "commands") << ".\n";
   return exit_usage;
 }
 

@@ -101,8 +101,8 @@ void check_command(const std::string& case_path) {
     command = "straw dem";
   }
   if (!command.empty())
-    std::cout << "  estimate for `" << command << "`: " << format_duration(e.seconds) << ", " << format_bytes(e.memory_bytes)
-              << " (limits: " << format_duration(default_run_limits().seconds) << ", "
+    std::cout << "  estimate for `" << command << "`: " << format_duration(e.seconds) << ", "
+              << format_bytes(e.memory_bytes) << " (limits: " << format_duration(default_run_limits().seconds) << ", "
               << format_bytes(default_run_limits().memory_bytes) << "; " << e.what << ")\n";
 }
 

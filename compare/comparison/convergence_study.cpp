@@ -118,8 +118,10 @@ RunEstimate estimate_convergence_studies(const dem::DemBendingCase& dc, const fe
     }
   }
   for (double f : time_factors) {
-    if (choice.dem_time_step) total += dem::estimate_dem_run(dem::with_time_step_scale(dem::with_method(dc, "explicit"), f));
-    if (choice.dem_loading_rate) total += dem::estimate_dem_run(dem::with_speed_scale(dem::with_method(dc, "explicit"), f));
+    if (choice.dem_time_step)
+      total += dem::estimate_dem_run(dem::with_time_step_scale(dem::with_method(dc, "explicit"), f));
+    if (choice.dem_loading_rate)
+      total += dem::estimate_dem_run(dem::with_speed_scale(dem::with_method(dc, "explicit"), f));
   }
   if (choice.fem_h || choice.fem_p) {
     fem::TubeCase t = tc;

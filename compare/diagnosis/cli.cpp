@@ -34,7 +34,8 @@ struct DiagnoseArgs {
 std::string repository_dem_case() {
   namespace fs = std::filesystem;
   for (fs::path p = fs::current_path();; p = p.parent_path()) {
-    if (fs::exists(p / ".git") && fs::exists(p / "cases/paper/bending.toml")) return (p / "cases/paper/bending.toml").string();
+    if (fs::exists(p / ".git") && fs::exists(p / "cases/paper/bending.toml"))
+      return (p / "cases/paper/bending.toml").string();
     if (p == p.parent_path()) break;
   }
   throw std::runtime_error("no repository with cases/paper/bending.toml above " + fs::current_path().string() +
@@ -81,7 +82,8 @@ void print_summary(const Diagnosis& d) {
 
 void add_diagnose(CLI::App& app) {
   auto da = std::make_shared<DiagnoseArgs>();
-  CLI::App* dg = app.add_subcommand("diagnose", "Locate and name the physics missing from a model of a series of recordings");
+  CLI::App* dg =
+      app.add_subcommand("diagnose", "Locate and name the physics missing from a model of a series of recordings");
   dg->add_option("series", da->series, "series folder (series.toml + recordings)")->required();
   dg->add_option("--out", da->out, "output folder")->required();
   dg->add_option("--data-dir", da->data_dir, "folder of the recordings (overrides [series] data_dir)");
@@ -116,7 +118,8 @@ void add_synth(CLI::App& app) {
   auto so = std::make_shared<SynthOptions>();
   auto sout = std::make_shared<std::string>();
   CLI::App* sy = app.add_subcommand("synth", "Write a synthetic series with a concealed mechanism (or none)");
-  sy->add_option("--mechanism", so->mechanism, "null or a mechanism id (engines: a class of engine_synth.h)")->required();
+  sy->add_option("--mechanism", so->mechanism, "null or a mechanism id (engines: a class of engine_synth.h)")
+      ->required();
   sy->add_option("--seed", so->seed, "random seed");
   sy->add_option("--specimens", so->specimens, "specimens (3 tests each)");
   sy->add_option("--rate", so->sample_rate_hz, "sampling rate (Hz)");
@@ -159,7 +162,8 @@ void add_diagnose_evaluate(CLI::App& app) {
                  "shared: the generator of the catalogue's forms; engines: the DEM straw and other forms; "
                  "both: one after the other, both matrices")
       ->check(CLI::IsMember({"shared", "engines", "both"}));
-  ev->add_option("--dem-case", eo->dem_case, "DEM case of --truth engines (default: the repository's cases/paper/bending.toml)");
+  ev->add_option("--dem-case", eo->dem_case,
+                 "DEM case of --truth engines (default: the repository's cases/paper/bending.toml)");
   ev->callback([eo, eout] {
     eo->diagnose.prune_after_first_step = !eo->exhaustive;
     if (eo->truth != "shared" && eo->dem_case.empty()) eo->dem_case = repository_dem_case();

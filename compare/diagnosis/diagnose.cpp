@@ -237,7 +237,8 @@ std::vector<std::string> ForwardSelection::trials_of_step(int step) const {
       continue;
     // After the first step only mechanisms that improved the baseline on their own are tried
     // again (keeps the search linear in the catalogue).
-    if (step > 1 && o_.prune_after_first_step && std::none_of(d_.candidates.begin(), d_.candidates.end(), [&](const CandidateTest& c) {
+    if (step > 1 && o_.prune_after_first_step &&
+        std::none_of(d_.candidates.begin(), d_.candidates.end(), [&](const CandidateTest& c) {
           // ... including those refused at step 1 (on a bound, undetermined): with another
           // mechanism missing, the model error inflates the uncertainties and pulls parameters
           // to bounds; once that mechanism is in, they may be determined.
@@ -684,11 +685,13 @@ nlohmann::json simulation_json(const Diagnosis& d, const SeriesModel& model) {
                   "; the naming is the closed-form catalogue's (closed_form_fit_before/after)";
     for (const auto& [ph, v] : d.engine->parameters.items()) {
       char buf[200];
-      std::snprintf(buf, sizeof buf, "; in the DEM %s: %s = %.4g%s", ph.c_str(), v["parameter"].get<std::string>().c_str(),
-                    v["value"].get<double>(), v["on_bound"].get<bool>() ? " (on a bound of its range)" : "");
+      std::snprintf(buf, sizeof buf, "; in the DEM %s: %s = %.4g%s", ph.c_str(),
+                    v["parameter"].get<std::string>().c_str(), v["value"].get<double>(),
+                    v["on_bound"].get<bool>() ? " (on a bound of its range)" : "");
       sim["note"] = sim["note"].get<std::string>() + buf;
     }
-    sim["closed_form"] = {{"engine", model.beam().name()}, {"rerun_with", d.after.mechanisms}, {"rmse_N", d.after.rmse}};
+    sim["closed_form"] = {
+        {"engine", model.beam().name()}, {"rerun_with", d.after.mechanisms}, {"rmse_N", d.after.rmse}};
     return sim;
   }
   return {{"engine", model.beam().name()},

@@ -206,7 +206,8 @@ std::pair<double, bool> bracket_and_minimise(F& f, double a, double b, int grid,
   gsl_min_fminimizer* m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
   gsl_error_handler_t* old = gsl_set_error_handler_off();
   double best = zs[k];
-  if (gsl_min_fminimizer_set_with_values(m, &fn, zs[k], fs[k], zs[k - 1], fs[k - 1], zs[k + 1], fs[k + 1]) == GSL_SUCCESS) {
+  if (gsl_min_fminimizer_set_with_values(m, &fn, zs[k], fs[k], zs[k - 1], fs[k - 1], zs[k + 1], fs[k + 1]) ==
+      GSL_SUCCESS) {
     for (int it = 0; it < max_iter; ++it) {
       if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
       if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m), gsl_min_fminimizer_x_upper(m), tol, 0.0) == GSL_SUCCESS)
@@ -361,23 +362,26 @@ EngineFit fit_with_dem(const Series& s, const Diagnosis& d, const std::string& c
       ep.set(p, value(z));
       ++calls;
       const double rss_debug = route.fit_offsets_and_scales(route.run(E, p));
-      if (std::getenv("STRAW_DEM_ROUTE_DEBUG")) std::fprintf(stderr, "%s = %g: rss %g\n", ep.parameter.c_str(), value(z), rss_debug);
+      if (std::getenv("STRAW_DEM_ROUTE_DEBUG"))
+        std::fprintf(stderr, "%s = %g: rss %g\n", ep.parameter.c_str(), value(z), rss_debug);
       return rss_debug;
     };
     // Bracket on a grid of 6 points over the range, then Brent between the best point's neighbours.
     const auto [z_best, on_bound] = bracket_and_minimise(objective, zl, zu, 6, 0.01 * (zu - zl), 10);
     ep.set(phys, value(z_best));
     const double shown = ep.physics == "local_indentation" ? value(z_best) * 1e-6 : value(z_best);
-    params[ph] = {{"parameter", ep.parameter},
-                  {"value", shown},
-                  {"physical_range", {ep.physics == "local_indentation" ? ep.lower * 1e-6 : ep.lower,
-                                      ep.physics == "local_indentation" ? ep.upper * 1e-6 : ep.upper}},
-                  {"range_reason", ep.range_reason},
-                  {"on_bound", on_bound},
-                  {"objective_calls", calls},
-                  {"search", "grid of 6 over the range" + std::string(ep.log ? " in ln" : "") +
-                                 ", then Brent (GSL) between the best point's neighbours; at every call the "
-                                 "zero offsets (1-D searches) and a modulus scale per specimen fitted against the runs"}};
+    params[ph] = {
+        {"parameter", ep.parameter},
+        {"value", shown},
+        {"physical_range",
+         {ep.physics == "local_indentation" ? ep.lower * 1e-6 : ep.lower,
+          ep.physics == "local_indentation" ? ep.upper * 1e-6 : ep.upper}},
+        {"range_reason", ep.range_reason},
+        {"on_bound", on_bound},
+        {"objective_calls", calls},
+        {"search", "grid of 6 over the range" + std::string(ep.log ? " in ln" : "") +
+                       ", then Brent (GSL) between the best point's neighbours; at every call the "
+                       "zero offsets (1-D searches) and a modulus scale per specimen fitted against the runs"}};
   }
   fill_statistics(s, route.refit(E, phys), ns + nt + extra, out.after);
   out.after.mechanisms = out.modelled;

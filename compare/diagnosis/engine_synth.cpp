@@ -266,9 +266,14 @@ SynthSeries synthesize_from_engines(const EngineSynthOptions& o) {
   out.series.note = "generated from the suite's engines / independent forms (seed " + std::to_string(o.seed) +
                     "); the truth is in truth.json";
   const nlohmann::json E = measure_sections(out.series, E_true, rng);
-  out.truth = {{"mechanism", o.mechanism}, {"generator", o.raw_engine ? "engines (raw DEM force)" : "engines"}, {"magnitude", m},
-               {"parameters", params},     {"seed", o.seed},       {"E_true_GPa", E},
-               {"preload_N", preloads},    {"dem_runs", dem ? dem->runs() : 0},
+  out.truth = {{"mechanism", o.mechanism},
+               {"generator", o.raw_engine ? "engines (raw DEM force)" : "engines"},
+               {"magnitude", m},
+               {"parameters", params},
+               {"seed", o.seed},
+               {"E_true_GPa", E},
+               {"preload_N", preloads},
+               {"dem_runs", dem ? dem->runs() : 0},
                {"dem_seconds", dem ? dem->seconds() : 0.0}};
   if (dem) out.truth["dem_case"] = o.dem_case;
   return out;

@@ -61,9 +61,11 @@ SynthSeries generate(const EvaluationOptions& o, bool engines, const std::string
 // Counts one diagnosis of class c in the matrix; returns its label.
 std::string score(EvaluationResult& r, std::size_t c, const Diagnosis& d) {
   std::vector<std::string> named_physics = d.missing_physics;
-  const bool leftover = named_physics.size() > 1 && std::find(named_physics.begin(), named_physics.end(), "unexplained") != named_physics.end();
+  const bool leftover = named_physics.size() > 1 &&
+                        std::find(named_physics.begin(), named_physics.end(), "unexplained") != named_physics.end();
   if (leftover) ++r.with_unexplained;
-  if (r.unexplained_aside && leftover) named_physics.erase(std::find(named_physics.begin(), named_physics.end(), "unexplained"));
+  if (r.unexplained_aside && leftover)
+    named_physics.erase(std::find(named_physics.begin(), named_physics.end(), "unexplained"));
   const std::string label = diagnosis_label(named_physics);
   // A class "a+b" is named correctly when exactly {a, b} is named, in any order.
   std::vector<std::string> want_set, got = named_physics;

@@ -188,7 +188,8 @@ void write_selection_and_input(std::ostringstream& h, nlohmann::json& j) {
     h << "<li>" << html_escape(r["file"].get<std::string>()) << ":" << r["line"] << ": "
       << html_escape(r["reason"].get<std::string>()) << "</li>";
   for (const auto& e : j["excluded"])
-    h << "<li>" << html_escape(e["test"].get<std::string>()) << ": " << html_escape(e["note"].get<std::string>()) << "</li>";
+    h << "<li>" << html_escape(e["test"].get<std::string>()) << ": " << html_escape(e["note"].get<std::string>())
+      << "</li>";
   h << "</ul>";
 }
 

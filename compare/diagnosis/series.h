@@ -12,7 +12,8 @@
 //               dem_case (the DEM case file, relative to the series folder; default the
 //               repository's cases/paper/bending.toml)
 //   [[specimen]] id, outer_diameter_mm (in the loading direction), wall_thickness_mm (absent or 0:
-//               solid), length_mm (absent or 0: not recorded), optional width_mm (solid ellipse: diameter across the load)
+//               solid), length_mm (absent or 0: not recorded), optional width_mm (solid ellipse: diameter across the
+//               load)
 //   [[test]]    specimen, file, span_mm, indenter_diameter_mm (0: not known),
 //               crosshead_speed_mm_per_min, protocol (free text), optional id, optional
 //               support_diameter_mm (roller diameter; absent or 0: not known)

@@ -11,8 +11,10 @@ void register_commands(CLI::App& app, CLI::App& /*bench*/) {
   auto o = std::make_shared<PaperTablesOptions>();
   auto report_only = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand(
-      "paper-tables", "The paper's 21 published simulated moduli (Table 4, Fig. 5 ends) vs ours, per interpretation and reading");
-  c->add_option("case", o->case_path, "DEM case of the paper's straw (cases/paper/bending.toml)")->check(CLI::ExistingFile);
+      "paper-tables",
+      "The paper's 21 published simulated moduli (Table 4, Fig. 5 ends) vs ours, per interpretation and reading");
+  c->add_option("case", o->case_path, "DEM case of the paper's straw (cases/paper/bending.toml)")
+      ->check(CLI::ExistingFile);
   c->add_option("--out", o->out_dir, "output folder (paper_tables.json, .csv, _ranking.csv, .md, plots)");
   c->add_option("--table4", o->table4_csv, "Table 4 in actual units (default: table4.csv next to the case)")
       ->check(CLI::ExistingFile);
@@ -20,9 +22,12 @@ void register_commands(CLI::App& app, CLI::App& /*bench*/) {
       ->check(CLI::ExistingFile);
   c->add_option("--method", o->method, "DEM route: quasi_static (default: the explicit run's slow limit) | explicit")
       ->check(CLI::IsMember({"quasi_static", "explicit"}));
-  c->add_option("--only", o->only, "interpretations to run, topology/bond_pairing/table1_moduli/hertz_radius/ring_contacts (default: all 32)");
+  c->add_option(
+      "--only", o->only,
+      "interpretations to run, topology/bond_pairing/table1_moduli/hertz_radius/ring_contacts (default: all 32)");
   auto travel_mm = std::make_shared<double>(o->max_indenter_travel_m * 1e3);
-  c->add_option("--max-indenter-travel-mm", *travel_mm, "safety stop of every run (default 30 mm: stiff networks on soft contacts)")
+  c->add_option("--max-indenter-travel-mm", *travel_mm,
+                "safety stop of every run (default 30 mm: stiff networks on soft contacts)")
       ->check(CLI::PositiveNumber);
   c->add_flag("--fully-bonded", o->fully_bonded, "also the fully bonded wall (20-35 s per quasi-static run)");
   c->add_option("--jobs", o->jobs, "runs in parallel (threads)")->check(CLI::PositiveNumber);

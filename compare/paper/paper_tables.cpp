@@ -147,7 +147,8 @@ dem::DemBendingCase apply(const dem::DemBendingCase& c, const Interpretation& i)
   v = dem::with_straw_steel_hertz_radius(v, i.hertz_radius == "unit" ? dem::unit_outer_radius_m(c) : 0.0);
   if (i.ring_contacts != "one" && i.ring_contacts != "two")
     throw std::invalid_argument("interpretation '" + i.name() + "': ring contacts must be one or two");
-  v = dem::with_ring_rotation(v, dem::ring_rotation_for_contacts(dem::spheres_per_ring(c), i.ring_contacts == "one" ? 1 : 2));
+  v = dem::with_ring_rotation(
+      v, dem::ring_rotation_for_contacts(dem::spheres_per_ring(c), i.ring_contacts == "one" ? 1 : 2));
   return v;
 }
 
@@ -428,8 +429,8 @@ std::string long_table_csv(const nlohmann::json& j) {
   const auto& names = calibration::modulus_reading_names();
   std::ostringstream csv;
   csv.precision(8);
-  csv << "interpretation,topology,bond_pairing,table1_moduli,hertz_radius_mm,ring_contacts,point,source,R_b_mm,k_nb_N_per_m3,"
-         "k_tb_N_per_m3,paper_E_GPa";
+  csv << "interpretation,topology,bond_pairing,table1_moduli,hertz_radius_mm,ring_contacts,point,source,R_b_mm,"
+         "k_nb_N_per_m3,k_tb_N_per_m3,paper_E_GPa";
   for (const auto& r : names) csv << ",E_" << r << "_GPa";
   for (const auto& r : names) csv << ",log_ratio_" << r;
   csv << ",contact_compliance_mm_per_N,wall_s,error\n";
@@ -439,9 +440,9 @@ std::string long_table_csv(const nlohmann::json& j) {
       const auto& run = in["runs"][k];
       csv << in["name"].get<std::string>() << "," << in["topology"].get<std::string>() << ","
           << in["bond_pairing"].get<std::string>() << "," << in["table1_moduli"].get<std::string>() << ","
-          << in["hertz_radius_mm"].get<double>() << "," << in.at("ring_contacts").get<std::string>() << "," << p["id"].get<std::string>() << ","
-          << p["source"].get<std::string>() << "," << p["R_b_mm"].get<double>() << ","
-          << p["k_nb_N_per_m3"].get<double>() << "," << p["k_tb_N_per_m3"].get<double>() << ","
+          << in["hertz_radius_mm"].get<double>() << "," << in.at("ring_contacts").get<std::string>() << ","
+          << p["id"].get<std::string>() << "," << p["source"].get<std::string>() << "," << p["R_b_mm"].get<double>()
+          << "," << p["k_nb_N_per_m3"].get<double>() << "," << p["k_tb_N_per_m3"].get<double>() << ","
           << p["paper_E_GPa"].get<double>();
       for (const auto& r : names) {
         csv << ",";
@@ -558,7 +559,8 @@ std::vector<RankRow> write_paper_tables_report(const std::string& dir) {
     write_plot(dir + "/" + stem + ".png", p);
     md << "![" << interp << ", " << reading << "](" << stem << ".svg)\n\n";
   };
-  if (!ranking.empty() && ranking.front().points > 0) plot_of(ranking.front().interpretation, ranking.front().reading, "paper_tables_best");
+  if (!ranking.empty() && ranking.front().points > 0)
+    plot_of(ranking.front().interpretation, ranking.front().reading, "paper_tables_best");
   plot_of(j["case_interpretation"].get<std::string>(), "indenter_fit", "paper_tables_case");
 
   ranking_md(md, ranking);

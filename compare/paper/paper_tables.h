@@ -46,8 +46,8 @@ struct Interpretation {
 /// The case's own interpretation (what its [dem] keys say).
 Interpretation interpretation_of(const dem::DemBendingCase& c);
 /// Every combination of axis/contact x both pairings x both readings of Table 1 x both Hertz radii
-/// x one or two spheres per ring on the supports (32); with `fully_bonded`, also the fully bonded wall with the case's pairing and moduli reading
-/// (each sphere its own body: the Hertz radius is the sphere's).
+/// x one or two spheres per ring on the supports (32); with `fully_bonded`, also the fully bonded wall with the case's
+/// pairing and moduli reading (each sphere its own body: the Hertz radius is the sphere's).
 std::vector<Interpretation> interpretations(const dem::DemBendingCase& c, bool fully_bonded);
 /// The case under an interpretation (dem/io/case_variants.cpp).
 dem::DemBendingCase apply(const dem::DemBendingCase& c, const Interpretation& i);

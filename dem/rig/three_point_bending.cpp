@@ -26,8 +26,10 @@ ThreePointBending::ThreePointBending(const DemBendingCase& c) : case_(c) {
   layout_ = build_straw(c.model, c.bond, c.specimen.mass_per_length_kg_per_m, system_);
   if (layout_.length_m < c.rig.span_m + 2.0 * c.rig.support_contact_length_m - 1e-12)
     throw InputError(c.source, 0, "[dem.unit] count",
-                     "the model straw (" + format_significant(layout_.length_m * 1e3, 4) + " mm) is shorter than span + 2 x "
-                     "support contact length (" + format_significant((c.rig.span_m + 2 * c.rig.support_contact_length_m) * 1e3, 4) + " mm)");
+                     "the model straw (" + format_significant(layout_.length_m * 1e3, 4) +
+                         " mm) is shorter than span + 2 x "
+                         "support contact length (" +
+                         format_significant((c.rig.span_m + 2 * c.rig.support_contact_length_m) * 1e3, 4) + " mm)");
   place_walls();
   find_reading_units();
   predict_beam();
@@ -246,10 +248,11 @@ void ThreePointBending::check_blow_up(double work_in) const {
   const double budget = work_in + pe_released + system_.bond_energy();
   if (!std::isfinite(ke) || !std::isfinite(budget) || ke > 10.0 * budget + 1e-12) {
     std::ostringstream o;
-    o << "numerical blow-up at step " << system_.step_count << " (t = " << system_.time
-      << " s): kinetic energy " << ke << " J exceeds the energy put in (" << budget
-      << " J); time step dt = " << system_.dt << " s (bond-mode limit " << dt_bond_ << " s, "
-      << (dt_contact_ > 0 ? "contact limit " + format_significant(dt_contact_, 4) : "Rayleigh " + format_significant(dt_rayleigh_, 4))
+    o << "numerical blow-up at step " << system_.step_count << " (t = " << system_.time << " s): kinetic energy " << ke
+      << " J exceeds the energy put in (" << budget << " J); time step dt = " << system_.dt << " s (bond-mode limit "
+      << dt_bond_ << " s, "
+      << (dt_contact_ > 0 ? "contact limit " + format_significant(dt_contact_, 4)
+                          : "Rayleigh " + format_significant(dt_rayleigh_, 4))
       << " s): lower [dem.solver] dt_safety or time_step_s";
     throw NumericalError(o.str());  // exit code 3
   }
@@ -451,8 +454,9 @@ void ThreePointBending::load_explicit(DemBendingResult& r, const RunOptions& opt
         if (std::chrono::duration<double>(now - last_progress).count() > 1.0) {
           last_progress = now;
           char detail[160];
-          std::snprintf(detail, sizeof detail, "step %ld  t = %.4g s  indenter %.4f mm  deflection %.4f / %.4f mm  F = %.4g N",
-                        s.step_count, s.time - t_start, ind_disp * 1e3, defl * 1e3, d_stop * 1e3, force);
+          std::snprintf(detail, sizeof detail,
+                        "step %ld  t = %.4g s  indenter %.4f mm  deflection %.4f / %.4f mm  F = %.4g N", s.step_count,
+                        s.time - t_start, ind_disp * 1e3, defl * 1e3, d_stop * 1e3, force);
           bar.update(defl / d_stop, detail);
         }
       }
@@ -491,7 +495,8 @@ void ThreePointBending::load_quasi_static(DemBendingResult& r, const RunOptions&
       // After the evaluated range the curve up to here is the result; before it there is none.
       if (defl < case_.evaluation.deflection_m) throw std::runtime_error(case_.source + ": " + e.what());
       r.stopped_early = e.what();
-      if (s.broken_bonds > breakage.seen) note_breakage(r, breakage, note_breakage_state_.first, note_breakage_state_.second);
+      if (s.broken_bonds > breakage.seen)
+        note_breakage(r, breakage, note_breakage_state_.first, note_breakage_state_.second);
       break;
     }
     ++r.increments;
@@ -823,7 +828,8 @@ RunEstimate ThreePointBending::estimate(bool writes_output) const {
   }
   travel = std::min(travel, so.max_indenter_travel_m);
   long summed = 0, on_own = 0;
-  for (const auto& f : s.bond_interfaces()) (f.per_bond ? on_own : summed) += f.per_bond ? static_cast<long>(f.bonds.size()) : 1;
+  for (const auto& f : s.bond_interfaces())
+    (f.per_bond ? on_own : summed) += f.per_bond ? static_cast<long>(f.bonds.size()) : 1;
   if (s.bond_interfaces().empty()) on_own = static_cast<long>(s.bonds.size());
   const double bonds = static_cast<double>(s.bonds.size()), spheres = static_cast<double>(s.spheres.size());
 
@@ -857,7 +863,8 @@ RunEstimate ThreePointBending::estimate(bool writes_output) const {
              " mm of indenter travel at " + sci(speed_ * 1e3) + " mm/s, each moving " + sci(spheres) + " spheres (" +
              sci(explicit_s_per_sphere_step) + " s each) and updating " + std::to_string(summed) +
              " summed interfaces (" + sci(explicit_s_per_interface_update) + " s each) and " + std::to_string(on_own) +
-             " bonds on their own (" + sci(explicit_s_per_bond_update) + " s each; measured, dem/rig/three_point_bending.cpp)";
+             " bonds on their own (" + sci(explicit_s_per_bond_update) +
+             " s each; measured, dem/rig/three_point_bending.cpp)";
     e.time_key = "[dem.solver] method = \"quasi_static\" (or loading_speed_mm_per_s, time_step_s, bond_evaluation)";
   }
   if (writes_output && so.vtk_snapshots > 0) {

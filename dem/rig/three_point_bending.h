@@ -77,7 +77,8 @@ class ThreePointBending {
   /// The loads on the straw's units (ChainLoad: bond_beam_mapping.h) from the contacts with the
   /// walls accepted by `from_wall`, plus the units' weight if `weight`; without `axial`, the
   /// contacts' axial forces (friction, the slope of a rounded edge) are left out.
-  std::vector<ChainLoad> unit_loads(const std::function<bool(int wall)>& from_wall, bool weight, bool axial = true) const;
+  std::vector<ChainLoad> unit_loads(const std::function<bool(int wall)>& from_wall, bool weight,
+                                    bool axial = true) const;
   /// The rig's centreline reading (as raw_deflection) of a chain shape.
   double chain_reading(const ChainShape& shape) const;
   /// Where the chain's prediction parts from the continuum beam's: the rig's loads and reading one

@@ -422,7 +422,8 @@ bool QuasiStaticSolver::solve_linear(bool refactor) {
   const std::size_t nb = s_.bodies.size();
   // Directions nothing resists get a stiffness 1e-8 of the stiffest of their kind, in the step only.
   double d_max[2] = {0, 0};
-  for (Eigen::Index j = 0; j < K.cols(); ++j) d_max[(j % 6) / 3] = std::max(d_max[(j % 6) / 3], std::abs(K.coeff(j, j)));
+  for (Eigen::Index j = 0; j < K.cols(); ++j)
+    d_max[(j % 6) / 3] = std::max(d_max[(j % 6) / 3], std::abs(K.coeff(j, j)));
   // The residual doubles can resolve: the last bit of a coordinate times the stiffest spring.
   double x_max = length_scale_;
   for (const auto& b : s_.bodies) x_max = std::max(x_max, b.x.norm());
@@ -611,7 +612,8 @@ double QuasiStaticSolver::largest_stress_ratio() const {
   // where some bound reaches a strength.
   double worst_bound = 0;
   for (const auto& f : interfaces_)
-    worst_bound = std::max({worst_bound, sigma_upper_bound(f, f.displacement) / sc, tau_upper_bound(f, f.displacement) / tc});
+    worst_bound =
+        std::max({worst_bound, sigma_upper_bound(f, f.displacement) / sc, tau_upper_bound(f, f.displacement) / tc});
   if (worst_bound < 1.0) return worst_bound;
   double worst = 0;
   for (const auto& f : interfaces_) {

@@ -101,8 +101,9 @@ double power_iteration(const System& s, const std::vector<BondInterface>& interf
   for (std::size_t i = 0; i < nb; ++i) {
     const auto& b = s.bodies[i];
     const Mat3 R = b.rotation();
-    Minv_sqrt_w[i] = (b.fixed_rotation || !use_w) ? Mat3::Zero()
-                                                  : Mat3(R * b.principal_inertia.cwiseInverse().cwiseSqrt().asDiagonal() * R.transpose());
+    Minv_sqrt_w[i] = (b.fixed_rotation || !use_w)
+                         ? Mat3::Zero()
+                         : Mat3(R * b.principal_inertia.cwiseInverse().cwiseSqrt().asDiagonal() * R.transpose());
     minv_sqrt[i] = (b.fixed_translation || !use_v) ? 0.0 : 1.0 / std::sqrt(b.mass);
   }
   std::vector<Mat3> R(nb);

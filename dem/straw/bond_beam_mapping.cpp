@@ -106,8 +106,8 @@ double discrete_chain_compliance(const std::vector<double>& joints, double L, co
   return bending / springs.bending_Nm_per_rad + shear / springs.shear_N_per_m;
 }
 
-ChainShape chain_shape(const std::vector<double>& x, const InterfaceSprings& springs, const std::vector<ChainLoad>& loads,
-                       const std::vector<double>& zl) {
+ChainShape chain_shape(const std::vector<double>& x, const InterfaceSprings& springs,
+                       const std::vector<ChainLoad>& loads, const std::vector<double>& zl) {
   const std::size_t n = x.size();
   if (n == 0) throw std::invalid_argument("chain_shape: no units");
   if (!zl.empty() && zl.size() != n) throw std::invalid_argument("chain_shape: one loaded height per unit");
@@ -115,7 +115,8 @@ ChainShape chain_shape(const std::vector<double>& x, const InterfaceSprings& spr
     throw std::invalid_argument("chain_shape: the joints need shear and bending springs > 0");
   std::vector<double> fx(n, 0.0), fz(n, 0.0), c(n, 0.0);  // per unit: force, moment about its centre
   for (const ChainLoad& l : loads) {
-    if (l.unit < 0 || static_cast<std::size_t>(l.unit) >= n) throw std::invalid_argument("chain_shape: load on no unit");
+    if (l.unit < 0 || static_cast<std::size_t>(l.unit) >= n)
+      throw std::invalid_argument("chain_shape: load on no unit");
     fx[l.unit] += l.force_x_N;
     fz[l.unit] += l.force_z_N;
     c[l.unit] += l.moment_Nm;

@@ -8,9 +8,9 @@
 // where k_x, k_z, k_t are the bond's translational stiffness projected on the axis, the vertical
 // and the ring tangent (k_nb A_b along the bond axis, k_tb A_b across it), and k_bend, k_twist its
 // rotational springs (ParallelBondLaw: per the pairing, from Eq. 1-3) about y and x, projected the
-// same way (a bond tilted towards y twists, with k_twist, when the section rotates about y).  For N_b axial bonds spread
-// evenly round a ring of radius R_c this is the EI = h k_nb (N_b A_b R_c^2 / 2 + N_b I_b).
-// Every rigidity is linear in (k_nb, k_tb), so the inverse is a 2 x 2 linear solve.
+// same way (a bond tilted towards y twists, with k_twist, when the section rotates about y).  For N_b axial bonds
+// spread evenly round a ring of radius R_c this is the EI = h k_nb (N_b A_b R_c^2 / 2 + N_b I_b). Every
+// rigidity is linear in (k_nb, k_tb), so the inverse is a 2 x 2 linear solve.
 #pragma once
 
 #include <Eigen/Core>

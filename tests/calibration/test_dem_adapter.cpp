@@ -22,7 +22,8 @@ TEST(DemAdapter, PassesBondParametersAndReturnsTheEngineModulus) {
   c.bond.normal_stiffness_per_area_N_per_m3 = 1e8;
   c.bond.shear_stiffness_per_area_N_per_m3 = 1e8;
   const auto direct = straw::dem::run_dem_bending_test(c);
-  EXPECT_EQ(r["E_GPa"].get<double>(), direct.E_eq6_Pa * 1e-9) << "the DEM is deterministic and the adapter adds nothing";
+  EXPECT_EQ(r["E_GPa"].get<double>(), direct.E_eq6_Pa * 1e-9)
+      << "the DEM is deterministic and the adapter adds nothing";
   EXPECT_FALSE(r["dem"].contains("wall_s")) << "timing is not stored as a result";
   EXPECT_GT(r["E_GPa"].get<double>(), 0);
 }

@@ -1,7 +1,7 @@
 // The `straw` command line (issue 14, items 4 and 7): misspelt commands and options get the
 // nearest name, a bare `straw` lists the commands, one exit-code scheme (0 ok, 1 gate failed,
-// 2 bad input or usage, 3 numerical failure, 4 other, 5 refused by the guard rails), one wording for a missing file, helps with
-// defaults and an example, printed figures formatted.
+// 2 bad input or usage, 3 numerical failure, 4 other, 5 refused by the guard rails), one wording for a missing file,
+// helps with defaults and an example, printed figures formatted.
 #include <gtest/gtest.h>
 
 #include "tests/common/run_command.h"
@@ -138,9 +138,11 @@ TEST(Cli, EveryHelpHasAnExampleAndShowsDefaults) {
 }
 
 TEST(Cli, DiagnoseRecordingNotFoundSaysWhereAndHow) {
-  const Output o = straw("diagnose " + source + "/cases/recordings/brace_root_1267 --out /nonexistent/out --data-dir /nonexistent/data");
+  const Output o = straw("diagnose " + source +
+                         "/cases/recordings/brace_root_1267 --out /nonexistent/out --data-dir /nonexistent/data");
   EXPECT_EQ(o.status, 2) << o.text;
-  EXPECT_TRUE(has(o, "recording not found: /nonexistent/data/Specimen_RawData_1.csv (looked in /nonexistent/data, from --data-dir"))
+  EXPECT_TRUE(has(
+      o, "recording not found: /nonexistent/data/Specimen_RawData_1.csv (looked in /nonexistent/data, from --data-dir"))
       << o.text;
   EXPECT_TRUE(has(o, "--data-dir DIR")) << o.text;
 }
@@ -179,11 +181,13 @@ TEST(Cli, ProgressIsPlainLinesOffATerminal) {
   EXPECT_TRUE(has(d, ": done in ")) << d.text;
   EXPECT_EQ(d.text.find('\r'), std::string::npos) << d.text;
 #ifdef STRAW_TEST_FEM
-  const Output c = straw("compare " + source + "/cases/verification/compare_mapped_axis.toml --no-studies --out " + out + "/cmp");
+  const Output c =
+      straw("compare " + source + "/cases/verification/compare_mapped_axis.toml --no-studies --out " + out + "/cmp");
   ASSERT_EQ(c.status, 0) << c.text;
   EXPECT_TRUE(has(c, "== FE tube (deal.II)")) << c.text;
   EXPECT_EQ(c.text.find('\r'), std::string::npos) << c.text;
-  const std::regex gates(R"(gates: [0-9]+ passed, 0 failed, [0-9]+ reported \(not gated\), against beam and fem; total [0-9.]+ s)");
+  const std::regex gates(
+      R"(gates: [0-9]+ passed, 0 failed, [0-9]+ reported \(not gated\), against beam and fem; total [0-9.]+ s)");
   EXPECT_TRUE(std::regex_search(c.text, gates)) << c.text;
 #endif
   std::system(("rm -rf " + out).c_str());

@@ -55,8 +55,8 @@ double children_cpu_s() {
 // An explicit run with a 1e-12 s step: ~1e11 steps, days of CPU time.
 TEST(GuardRails, ARunBeyondAnHourIsRefusedBeforeItStarts) {
   Scratch s;
-  const std::string c = s.edited("cases/verification/dem_axis_topology.toml", "s/^dt_safety = 0.5 .*/time_step_s = 1e-12/",
-                                 "long.toml");
+  const std::string c =
+      s.edited("cases/verification/dem_axis_topology.toml", "s/^dt_safety = 0.5 .*/time_step_s = 1e-12/", "long.toml");
   const Output o = straw("dem " + c + " --method explicit --out " + (s.dir / "out").string());
   EXPECT_EQ(o.status, 5) << o.text;
   EXPECT_TRUE(has(o, "straw: refused: " + c + ": refused before starting: the run is estimated at ")) << o.text;
@@ -71,8 +71,8 @@ TEST(GuardRails, ARunBeyondAnHourIsRefusedBeforeItStarts) {
 // The same case with --force gets past the guard and starts loading (stopped after a few seconds).
 TEST(GuardRails, ForceStartsTheRefusedRun) {
   Scratch s;
-  const std::string c = s.edited("cases/verification/dem_axis_topology.toml", "s/^dt_safety = 0.5 .*/time_step_s = 1e-12/",
-                                 "long.toml");
+  const std::string c =
+      s.edited("cases/verification/dem_axis_topology.toml", "s/^dt_safety = 0.5 .*/time_step_s = 1e-12/", "long.toml");
   const Output o = run("timeout 8 " + std::string(STRAW_BINARY) + " dem " + c + " --method explicit --force --out " +
                        (s.dir / "out").string());
   EXPECT_FALSE(has(o, "refused")) << o.text;

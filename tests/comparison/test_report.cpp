@@ -77,7 +77,8 @@ TEST(Report, VerdictDigitsMarkersTablesProvenance) {
   j["provenance"] = {{"command", "straw compare x.toml --out d"}, {"commit", "abc123"},
                      {"date_utc", "2026-12-16T00:00:00Z"}, {"wall_s", 6.634}};
   straw::write_json(dir + "/comparison.json", j);
-  Study s{"p", "FE degree p", "p-study", {"p", "E_GPa"}, {{2, 1.89831234}, {3, 1.89832345}}, 0, {1}, false, false, "p", "E (GPa)"};
+  Study s{"p",   "FE degree p", "p-study", {"p", "E_GPa"}, {{2, 1.89831234}, {3, 1.89832345}}, 0, {1},
+          false, false,         "p",       "E (GPa)"};
   s.summary = {{"section", {{"observed_order", 1.9234567}, {"extrapolated_GPa", 1.898312345}}}};
   write_study(dir, s);
   write_comparison_report(dir);

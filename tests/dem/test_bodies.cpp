@@ -74,7 +74,8 @@ TEST(Clump, StrawUnitAgainstVoxelIntegration) {
   const auto a = union_mass_properties(sp, 400);
   const auto b = voxel_union(sp, 160);
   EXPECT_NEAR(a.volume, b.volume, 5e-3 * b.volume);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.inertia_per_density(i, i), b.inertia_per_density(i, i), 5e-3 * b.inertia_per_density(i, i));
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(a.inertia_per_density(i, i), b.inertia_per_density(i, i), 5e-3 * b.inertia_per_density(i, i));
   EXPECT_LT(std::abs(a.inertia_per_density(0, 1)), 1e-3 * a.inertia_per_density(0, 0));
   // The union is much less than 32 separate spheres.
   EXPECT_LT(a.volume, 0.5 * 32 * 4.0 / 3.0 * M_PI * 1e-9);
@@ -82,7 +83,8 @@ TEST(Clump, StrawUnitAgainstVoxelIntegration) {
 
 TEST(Clump, PrincipalFrameReproducesTheTensor) {
   // An asymmetric clump: three spheres off-axis.
-  std::vector<SphereShape> sp = {{Vec3(0, 0, 0), 1e-3}, {Vec3(1.2e-3, 0.3e-3, 0), 0.8e-3}, {Vec3(0.2e-3, 1.1e-3, 0.5e-3), 0.6e-3}};
+  std::vector<SphereShape> sp = {
+      {Vec3(0, 0, 0), 1e-3}, {Vec3(1.2e-3, 0.3e-3, 0), 0.8e-3}, {Vec3(0.2e-3, 1.1e-3, 0.5e-3), 0.6e-3}};
   const ClumpTemplate c = make_clump(sp, 1000.0, 300);
   const auto u = union_mass_properties(sp, 300);
   const Mat3 R = c.orientation.toRotationMatrix();
@@ -93,7 +95,8 @@ TEST(Clump, PrincipalFrameReproducesTheTensor) {
 }
 
 TEST(Energy, FreeAsymmetricClumpConservesEnergyAndMomentum) {
-  std::vector<SphereShape> sp = {{Vec3(0, 0, 0), 1e-3}, {Vec3(1.2e-3, 0.3e-3, 0), 0.8e-3}, {Vec3(0.2e-3, 1.1e-3, 0.5e-3), 0.6e-3}};
+  std::vector<SphereShape> sp = {
+      {Vec3(0, 0, 0), 1e-3}, {Vec3(1.2e-3, 0.3e-3, 0), 0.8e-3}, {Vec3(0.2e-3, 1.1e-3, 0.5e-3), 0.6e-3}};
   const ClumpTemplate c = make_clump(sp, 1000.0, 200);
   System s;
   RigidBody b;

@@ -52,10 +52,12 @@ TEST(BondBeamMapping, EvenRingMatchesClosedForm) {
 
 TEST(BondBeamMapping, AxisBondIsTheBondDiskAlone) {
   const double h = 1.5e-3, Rb = 2.11e-3;
-  const auto r = beam_rigidities(one_axis_bond(h), ParallelBondLaw(stiffness(Rb, 9.48e9, 4.67e9), BondPairing::potyondy_cundall));
+  const auto r =
+      beam_rigidities(one_axis_bond(h), ParallelBondLaw(stiffness(Rb, 9.48e9, 4.67e9), BondPairing::potyondy_cundall));
   EXPECT_NEAR(r.EI_Nm2, h * 9.48e9 * std::numbers::pi * std::pow(Rb, 4) / 4, 1e-15);
   // The literal pairing drives bending by k_tb J = k_tb 2 I_b.
-  const auto lit = beam_rigidities(one_axis_bond(h), ParallelBondLaw(stiffness(Rb, 9.48e9, 4.67e9), BondPairing::paper_literal));
+  const auto lit =
+      beam_rigidities(one_axis_bond(h), ParallelBondLaw(stiffness(Rb, 9.48e9, 4.67e9), BondPairing::paper_literal));
   EXPECT_NEAR(lit.EI_Nm2 / r.EI_Nm2, 2 * 4.67 / 9.48, 1e-12);
 }
 
@@ -79,7 +81,8 @@ TEST(BondBeamMapping, InclinedBondProjectsItsStiffnesses) {
   g.bonds.push_back({Eigen::Vector2d(0, z), Vec3(std::cos(theta), std::sin(theta), 0)});
   const InterfaceSprings t = interface_springs(g, law);
   const double kx = law.axial_stiffness() * c2 + law.shear_stiffness() * s2;
-  EXPECT_NEAR(t.bending_Nm_per_rad / (kx * z * z + law.bending_stiffness() * c2 + law.twist_stiffness() * s2), 1.0, 1e-12);
+  EXPECT_NEAR(t.bending_Nm_per_rad / (kx * z * z + law.bending_stiffness() * c2 + law.twist_stiffness() * s2), 1.0,
+              1e-12);
   EXPECT_NEAR(t.shear_N_per_m / law.shear_stiffness(), 1.0, 1e-12);
 }
 

@@ -93,15 +93,16 @@ TEST(ExactRig, RandomAxisStrawsMeetTheirDiscreteChain) {
     const double gap = r.E_eq6_Pa / r.predicted_chain_E_eq6_Pa - 1;
     // The budget: each feature of the rig as the change of the chain's E_eq6 it makes (%).
     auto pct = [](double a, double b) { return 100 * (a / b - 1); };
-    std::printf("seed %2lu: L/D %4.1f %s DEM %.6g GPa, chain %.6g GPa: %+.4f %% | beam->chain %+.3f  reading %+.3f  "
-                "support positions %+.3f  support axial forces %+.3f  indenter %+.3f  loaded geometry %+.3f %%\n",
-                seed, d.span_over_diameter, c.rig.gravity ? "g" : " ", r.E_eq6_Pa * 1e-9, r.predicted_chain_E_eq6_Pa * 1e-9, 100 * gap,
-                pct(r.chain_point_loads_E_eq6_Pa, r.predicted_E_eq6_Pa),
-                pct(r.chain_point_loads_rig_reading_E_eq6_Pa, r.chain_point_loads_E_eq6_Pa),
-                pct(r.chain_support_positions_E_eq6_Pa, r.chain_point_loads_rig_reading_E_eq6_Pa),
-                pct(r.chain_rig_supports_E_eq6_Pa, r.chain_support_positions_E_eq6_Pa),
-                pct(r.chain_rig_loads_E_eq6_Pa, r.chain_rig_supports_E_eq6_Pa),
-                pct(r.predicted_chain_E_eq6_Pa, r.chain_rig_loads_E_eq6_Pa));
+    std::printf(
+        "seed %2lu: L/D %4.1f %s DEM %.6g GPa, chain %.6g GPa: %+.4f %% | beam->chain %+.3f  reading %+.3f  "
+        "support positions %+.3f  support axial forces %+.3f  indenter %+.3f  loaded geometry %+.3f %%\n",
+        seed, d.span_over_diameter, c.rig.gravity ? "g" : " ", r.E_eq6_Pa * 1e-9, r.predicted_chain_E_eq6_Pa * 1e-9,
+        100 * gap, pct(r.chain_point_loads_E_eq6_Pa, r.predicted_E_eq6_Pa),
+        pct(r.chain_point_loads_rig_reading_E_eq6_Pa, r.chain_point_loads_E_eq6_Pa),
+        pct(r.chain_support_positions_E_eq6_Pa, r.chain_point_loads_rig_reading_E_eq6_Pa),
+        pct(r.chain_rig_supports_E_eq6_Pa, r.chain_support_positions_E_eq6_Pa),
+        pct(r.chain_rig_loads_E_eq6_Pa, r.chain_rig_supports_E_eq6_Pa),
+        pct(r.predicted_chain_E_eq6_Pa, r.chain_rig_loads_E_eq6_Pa));
     EXPECT_LE(std::abs(gap), 0.002) << "seed " << seed << "\n" << d.text;
   }
 }

@@ -80,7 +80,8 @@ TEST(InterfaceLaw, FirstStepEqualsTheSumOfItsBonds) {
   for (std::size_t i = 0; i < per_bond.bonds.size(); ++i) {
     const auto& A = per_bond.bodies[0];
     const auto& B = per_bond.bodies[1];
-    const double l = ((B.x + B.rotation() * per_bond.bonds.anchor_b[i]) - (A.x + A.rotation() * per_bond.bonds.anchor_a[i])).norm();
+    const double l =
+        ((B.x + B.rotation() * per_bond.bonds.anchor_b[i]) - (A.x + A.rotation() * per_bond.bonds.anchor_a[i])).norm();
     strain = std::max(strain, dt * ((B.v - A.v).norm() + (B.w - A.w).norm() * 3e-3) / l);
   }
   ASSERT_GT(strain, 0);
@@ -93,7 +94,8 @@ TEST(InterfaceLaw, FirstStepEqualsTheSumOfItsBonds) {
   write_bond_loads(f[0], law, summed.bonds, summed.bodies, summed.rotations());
   for (std::size_t i = 0; i < summed.bonds.size(); ++i) {
     EXPECT_LE((summed.bonds.force[i] - per_bond.bonds.force[i]).norm(), 10 * strain * per_bond.bonds.force[i].norm());
-    EXPECT_LE((summed.bonds.moment[i] - per_bond.bonds.moment[i]).norm(), 10 * strain * per_bond.bonds.moment[i].norm());
+    EXPECT_LE((summed.bonds.moment[i] - per_bond.bonds.moment[i]).norm(),
+              10 * strain * per_bond.bonds.moment[i].norm());
   }
   // And their energies add up to the interface's.
   EXPECT_NEAR(interface_energy(f[0]), bond_strain_energy(per_bond.bonds, law), 20 * strain * interface_energy(f[0]));

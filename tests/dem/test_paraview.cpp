@@ -41,7 +41,8 @@ std::vector<xmlNode*> children(xmlNode* n, const std::string& name) {
 }
 xmlNode* only_child(xmlNode* n, const std::string& name) {
   const auto c = children(n, name);
-  if (c.size() != 1) throw std::runtime_error("<" + name_of(n) + "> has " + std::to_string(c.size()) + " <" + name + ">");
+  if (c.size() != 1)
+    throw std::runtime_error("<" + name_of(n) + "> has " + std::to_string(c.size()) + " <" + name + ">");
   return c[0];
 }
 long to_long(const std::string& s, const std::string& what) {

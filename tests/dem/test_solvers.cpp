@@ -75,8 +75,8 @@ TEST(InterfaceAggregation, EveryCaseMatchesItsPerBondRun) {
     std::ifstream in(source("tests/dem/reference/" + name + ".per_bond.json"));
     ASSERT_TRUE(in) << "no per-bond reference for " << path;
     const nlohmann::json ref = nlohmann::json::parse(in);
-    const DemBendingResult r =
-        run_dem_bending_test(with_method(with_bond_evaluation(load_dem_bending_case(source(path)), "interface"), "explicit"));
+    const DemBendingResult r = run_dem_bending_test(
+        with_method(with_bond_evaluation(load_dem_bending_case(source(path)), "interface"), "explicit"));
     const nlohmann::json got = r.to_json();
     expect_summaries_close(got, ref, 1e-4, path, {"kinetic_energy_ratio"});
     EXPECT_LE(rel_diff(got["kinetic_energy_ratio"].get<double>(), ref["kinetic_energy_ratio"].get<double>()), 1e-3)
@@ -195,7 +195,8 @@ TEST(QuasiStatic, PaperStrawIsTheExplicitRunsSlowLimit) {
 TEST(QuasiStatic, PaperCasesGiveOneStaticAnswer) {
   // bending, compare and calibration describe the same straw with different explicit settings
   // (speed, dt): the static answer cannot depend on them.
-  const DemBendingResult a = run_dem_bending_test(with_method(load_dem_bending_case(source("cases/paper/bending.toml")), "quasi_static"));
+  const DemBendingResult a =
+      run_dem_bending_test(with_method(load_dem_bending_case(source("cases/paper/bending.toml")), "quasi_static"));
   for (const char* other : {"cases/paper/compare.toml", "cases/paper/calibration.toml"}) {
     const DemBendingResult b = run_dem_bending_test(with_method(load_dem_bending_case(source(other)), "quasi_static"));
     EXPECT_EQ(a.E_eq6_Pa, b.E_eq6_Pa) << other;
@@ -320,7 +321,8 @@ TEST(DensityScaling, ChangesThePathNotTheStaticAnswer) {
 TEST(DensityScaling, WeighsWithTheTrueMass) {
   // Settled on the supports under gravity with the inertia raised, the supports carry the true
   // weight of the straw (the scaled mass is inertial only).
-  DemBendingCase c = with_density_scaling(load_dem_bending_case(source("cases/verification/dem_axis_gravity.toml")), 4.0);
+  DemBendingCase c =
+      with_density_scaling(load_dem_bending_case(source("cases/verification/dem_axis_gravity.toml")), 4.0);
   c.solver.settle_time_s = 0.1;
   ThreePointBending rig(c);
   rig.start_loading();

@@ -293,7 +293,8 @@ std::vector<Case> cases() {
 
 TEST(BlindForms, IndependentFormsAreNamedOrRefused) {
   const char* keep = std::getenv("STRAW_BLIND_FORMS_OUT");
-  const fs::path root = keep ? fs::path(keep) : fs::temp_directory_path() / ("straw_blind_forms_" + std::to_string(::getpid()));
+  const fs::path root =
+      keep ? fs::path(keep) : fs::temp_directory_path() / ("straw_blind_forms_" + std::to_string(::getpid()));
   int right = 0, n = 0, null_alarms = 0;
   unsigned long seed = 7100;
   for (const auto& c : cases()) {

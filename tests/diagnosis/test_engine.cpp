@@ -110,7 +110,8 @@ TEST(EngineTruth, NamesWhatTheEnginesConcealed) {
   o.seed0 = 7200;
   o.classes = {"null", "shear_deformation", "local_indentation", "support_friction"};
   const EvaluationResult r = evaluate(o);
-  for (std::size_t c = 0; c < r.classes.size(); ++c) EXPECT_EQ(r.correct[c], r.total[c]) << r.classes[c] << "\n" << r.table();
+  for (std::size_t c = 0; c < r.classes.size(); ++c)
+    EXPECT_EQ(r.correct[c], r.total[c]) << r.classes[c] << "\n" << r.table();
 }
 
 namespace {

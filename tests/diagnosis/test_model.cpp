@@ -162,7 +162,8 @@ TEST(Model, IndentationDependsOnTheNoseALoadTrainDoesNot) {
         const double f = F[j][i];
         const double q = f / 10.0 * 1e9 / E * std::pow(4e-3 / D, 2);
         const double w = 1 / (1 + std::pow(2.0, -n));
-        const double contacts = (w * hertz(s.tests[j].indenter_diameter_m, f) + (1 - w) * hertz(10e-3, f)) / std::pow(f, n);
+        const double contacts =
+            (w * hertz(s.tests[j].indenter_diameter_m, f) + (1 - w) * hertz(10e-3, f)) / std::pow(f, n);
         const double u = Cb * f + h * D / 4e-3 * std::pow(q, n) * contacts;
         EXPECT_NEAR(u, s.tests[j].recording.displacement_m[i], 1e-12);
       }

@@ -99,7 +99,9 @@ TEST(Readers, RealBluehillSample) {
 }
 
 TEST(Readers, SemicolonDecimalCommaLatin1) {
-  const std::string text = "Pr\xfc" "fzeit;Standardweg;Standardkraft [kN]\ns;mm;\n0;0;0,0001\n0,5;0,01;0,0002\n1;0,02;0,00035\n";
+  const std::string text =
+      "Pr\xfc"
+      "fzeit;Standardweg;Standardkraft [kN]\ns;mm;\n0;0;0,0001\n0,5;0,01;0,0002\n1;0,02;0,00035\n";
   const auto r = parse_recording(text, "z.txt");
   EXPECT_EQ(r.format, Format::semicolon);
   ASSERT_EQ(r.size(), 3u);
@@ -128,7 +130,8 @@ TEST(Series, ReadsAndChecks) {
   const fs::path d = temp_dir("series");
   write(d / "r1.csv", "time_s,displacement_mm,force_N\n" + [] {
     std::string t;
-    for (int i = 0; i < 50; ++i) t += std::to_string(0.1 * i) + "," + std::to_string(0.01 * i) + "," + std::to_string(0.1 + 0.3 * i) + "\n";
+    for (int i = 0; i < 50; ++i)
+      t += std::to_string(0.1 * i) + "," + std::to_string(0.01 * i) + "," + std::to_string(0.1 + 0.3 * i) + "\n";
     return t;
   }());
   const std::string good =
@@ -151,14 +154,16 @@ TEST(Series, ReadsAndChecks) {
     }
     return std::string();
   };
-  EXPECT_NE(err(good + "[rig]\nspan_mm = 3\n").find("series.toml:15: rig: unknown top-level section"), std::string::npos)
+  EXPECT_NE(err(good + "[rig]\nspan_mm = 3\n").find("series.toml:15: rig: unknown top-level section"),
+            std::string::npos)
       << err(good + "[rig]\nspan_mm = 3\n");
   std::string typo = good;
   typo.replace(typo.find("span_mm"), 7, "spam_mm");
   // The misspelt key itself, at its own line, with the key it resembles (issue 14.3; it was
   // reported as "span_mm: required value is missing" at the table's line).
-  EXPECT_NE(err(typo).find("series.toml:11: [test[0]] spam_mm: unknown key; did you mean span_mm? (required, not given)"),
-            std::string::npos)
+  EXPECT_NE(
+      err(typo).find("series.toml:11: [test[0]] spam_mm: unknown key; did you mean span_mm? (required, not given)"),
+      std::string::npos)
       << err(typo);
   std::string extra = good + "colour = \"red\"\n";
   EXPECT_NE(err(extra).find("series.toml:15: [test[0]] colour: unknown key"), std::string::npos) << err(extra);

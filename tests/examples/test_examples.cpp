@@ -45,7 +45,8 @@ bool placeholder(const std::string& w) {
   const std::string stem = w.substr(0, w.find('.'));
   if (stem.empty()) return false;
   for (char c : stem)
-    if (!(std::isupper(static_cast<unsigned char>(c)) || c == '_' || std::isdigit(static_cast<unsigned char>(c)))) return false;
+    if (!(std::isupper(static_cast<unsigned char>(c)) || c == '_' || std::isdigit(static_cast<unsigned char>(c))))
+      return false;
   return std::isupper(static_cast<unsigned char>(stem[0]));
 }
 
@@ -173,6 +174,7 @@ TEST(Examples, EveryReadmeCommandRunsFromAFreshClone) {
   }
   EXPECT_GE(ran, 4u);
   EXPECT_GE(checked, 5u);
-  std::cout << "README examples: " << ran << " run in full, " << checked << " checked (case file), of " << list.size() << "\n";
+  std::cout << "README examples: " << ran << " run in full, " << checked << " checked (case file), of " << list.size()
+            << "\n";
   fs::remove_all(tmp);
 }

@@ -66,7 +66,8 @@ TEST(PaperTables, SecantReadsTheForceAtTheEvaluationDeflection) {
   EXPECT_NEAR(calibration::force_at_deflection(S, F, 3e-4), 4.0, 1e-12);
   EXPECT_NEAR(calibration::force_at_deflection(S, F, 1e-4), 1.0, 1e-12);
   EXPECT_THROW(calibration::force_at_deflection(S, F, 5e-4), std::runtime_error);
-  EXPECT_EQ(calibration::modulus_reading_from_name("centreline_secant"), calibration::ModulusReading::centreline_secant);
+  EXPECT_EQ(calibration::modulus_reading_from_name("centreline_secant"),
+            calibration::ModulusReading::centreline_secant);
   EXPECT_THROW(calibration::modulus_reading_from_name("indenter"), std::invalid_argument);
 }
 
@@ -107,7 +108,8 @@ TEST(PaperTables, InterpretationNamesRoundTripAndBadNamesAreRefused) {
 }
 
 TEST(PaperTables, ReadsTheTwentyOnePublishedPoints) {
-  const auto pts = read_paper_points(STRAW_SOURCE_DIR "/cases/paper/table4.csv", STRAW_SOURCE_DIR "/cases/paper/fig5_ends.csv");
+  const auto pts =
+      read_paper_points(STRAW_SOURCE_DIR "/cases/paper/table4.csv", STRAW_SOURCE_DIR "/cases/paper/fig5_ends.csv");
   ASSERT_EQ(pts.size(), 21u);
   EXPECT_EQ(pts[8].id, "table4-09");
   EXPECT_DOUBLE_EQ(pts[8].paper_E_GPa, 0.0036);

@@ -93,8 +93,9 @@ Rendered render(const fs::path& page) {
   const std::string cmd = "timeout 60 " + chromium() +
                           " --headless --no-sandbox --disable-gpu --no-first-run --window-size=1280,1000"
                           " --virtual-time-budget=2000 --enable-logging=stderr --v=0 --allow-file-access-from-files"
-                          " --user-data-dir=" + profile.string() + " --dump-dom 'file://" + fs::absolute(copy).string() +
-                          "' > " + dom.string() + " 2> " + log.string();
+                          " --user-data-dir=" +
+                          profile.string() + " --dump-dom 'file://" + fs::absolute(copy).string() + "' > " +
+                          dom.string() + " 2> " + log.string();
   const int rc = std::system(cmd.c_str());
   const std::string out = slurp(dom), err = slurp(log);
   fs::remove(copy);
@@ -157,8 +158,9 @@ TEST(RenderCheck, CatchesZeroSizePlotsBrokenImagesAndConsoleErrors) {
   EXPECT_NE(all.find("broken image missing.png"), std::string::npos) << all;
   EXPECT_NE(all.find("console.error: boom"), std::string::npos) << all;
   EXPECT_NE(all.find("attribute d"), std::string::npos) << all;  // the browser's own console error
-  std::ofstream(d / "good.html") << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"></head><body>"
-                                    "<div><svg width=\"100\" height=\"50\" viewBox=\"0 0 100 50\"></svg></div></body></html>";
+  std::ofstream(d / "good.html")
+      << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"></head><body>"
+         "<div><svg width=\"100\" height=\"50\" viewBox=\"0 0 100 50\"></svg></div></body></html>";
   const Rendered g = render(d / "good.html");
   EXPECT_TRUE(g.problems.empty()) << list(g.problems);
   EXPECT_EQ(g.plots, 1u);
@@ -169,7 +171,10 @@ TEST(RenderReports, Diagnosis) {
   REQUIRE_CHROMIUM();
   const fs::path d = fresh_dir("diagnose");
   std::string out;
-  ASSERT_EQ(run(straw + " synth --mechanism shear_deformation --seed 3 --specimens 2 --out " + (d / "series").string(), &out), 0) << out;
+  ASSERT_EQ(
+      run(straw + " synth --mechanism shear_deformation --seed 3 --specimens 2 --out " + (d / "series").string(), &out),
+      0)
+      << out;
   ASSERT_EQ(run(straw + " diagnose " + (d / "series").string() + " --out " + (d / "diag").string(), &out), 0) << out;
   const Rendered r = render(d / "diag/report.html");
   EXPECT_GE(r.plots, 12u);  // two plots per recording (2 specimens x 3 tests)
@@ -182,8 +187,11 @@ TEST(RenderReports, Comparison) {
   REQUIRE_CHROMIUM();
   const fs::path d = fresh_dir("compare");
   std::string out;
-  ASSERT_EQ(run(straw + " compare " + source + "/cases/verification/compare_mapped_axis.toml --no-studies --quiet --out " +
-                    (d / "cmp").string(), &out), 0) << out;
+  ASSERT_EQ(run(straw + " compare " + source +
+                    "/cases/verification/compare_mapped_axis.toml --no-studies --quiet --out " + (d / "cmp").string(),
+                &out),
+            0)
+      << out;
   const Rendered r = render(d / "cmp/report.html");
   EXPECT_GE(r.plots, 1u);
   EXPECT_TRUE(r.problems.empty()) << "comparison report:" << list(r.problems);
@@ -239,7 +247,8 @@ int main(int argc, char** argv) {
     int bad = 0;
     for (int i = 2; i < argc; ++i) {
       const Rendered r = render(fs::absolute(argv[i]));
-      std::cout << argv[i] << ": " << r.plots << " plots, " << r.problems.size() << " problems" << list(r.problems) << "\n";
+      std::cout << argv[i] << ": " << r.plots << " plots, " << r.problems.size() << " problems" << list(r.problems)
+                << "\n";
       bad += r.problems.empty() ? 0 : 1;
     }
     return bad ? 1 : 0;

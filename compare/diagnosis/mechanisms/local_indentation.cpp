@@ -133,6 +133,8 @@ class LocalIndentationOneModulus : public LocalIndentation {
 }  // namespace
 
 std::unique_ptr<Mechanism> make_local_indentation() { return std::make_unique<LocalIndentation>(); }
-std::unique_ptr<Mechanism> make_local_indentation_one_modulus() { return std::make_unique<LocalIndentationOneModulus>(); }
+std::unique_ptr<Mechanism> make_local_indentation_one_modulus() {
+  return std::make_unique<LocalIndentationOneModulus>();
+}
 
 }  // namespace straw::diagnosis::mechanisms
