@@ -1,5 +1,6 @@
 #include "cases/src/results.h"
 
+#include <cctype>
 #include <cstdio>
 #include <ctime>
 
@@ -106,22 +107,45 @@ std::string trim_blanks(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect) {
+namespace {
+
+std::string trim_space(const std::string& s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+std::string unquote_field(const std::string& s) {
+  std::string t = trim_space(s);
+  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
+  return trim_space(t);
+}
+
+}  // namespace
+
+std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect, char separator) {
   const bool hand_written = dialect == CsvDialect::hand_written;
+  const bool tester = dialect == CsvDialect::tester_export;
+  auto field = [&](const std::string& cur) {
+    return hand_written ? trim_blanks(cur) : tester ? unquote_field(cur) : cur;
+  };
   std::vector<std::string> out;
   std::string cur;
   bool quoted = false;
   for (char c : line) {
-    if (hand_written && c == '"') {
+    if ((hand_written || tester) && c == '"') {
       quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      out.push_back(hand_written ? trim_blanks(cur) : cur);
+      if (hand_written) continue;
+    }
+    if (c == separator && !quoted) {
+      out.push_back(field(cur));
       cur.clear();
     } else {
       cur += c;
     }
   }
-  out.push_back(hand_written ? trim_blanks(cur) : cur);
+  out.push_back(field(cur));
   return out;
 }
 

@@ -28,10 +28,13 @@ std::size_t column_index(const CsvTable& table, const std::string& name, const s
 
 /// How a CSV line is cut into fields.  `written`: files this program wrote (no quotes, no padding);
 /// `hand_written`: tables people type or export (a double quote starts and ends a quoted stretch in
-/// which commas do not separate; spaces, tabs and carriage returns around a field are dropped).
-enum class CsvDialect { written, hand_written };
-/// The fields of one line: always one more than its separating commas.
-std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect);
+/// which commas do not separate; spaces, tabs and carriage returns around a field are dropped);
+/// `tester_export`: testing machines' exports (Bluehill quotes every number): quotes protect the
+/// separator as in hand_written but stay in the field, and each field is trimmed of white space and
+/// of one pair of enclosing quotes (a stray quote inside stays, for the number check to refuse).
+enum class CsvDialect { written, hand_written, tester_export };
+/// The fields of one line: always one more than its separators (',' unless given).
+std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect, char separator = ',');
 /// `s` without leading and trailing blanks (spaces, tabs, carriage returns).
 std::string trim_blanks(const std::string& s);
 

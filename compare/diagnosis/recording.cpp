@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cases/src/case_file.h"
+#include "cases/src/results.h"
 
 namespace straw::diagnosis {
 
@@ -52,28 +53,9 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
-std::string unquote(const std::string& s) {
-  std::string t = trim(s);
-  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
-  return trim(t);
-}
-
-// CSV split that honours double quotes (Bluehill quotes every number).
+// Cells of a tester export (quoted numbers, ',' ';' or tab separated): the shared CSV splitter.
 std::vector<std::string> split_cells(const std::string& line, char sep) {
-  std::vector<std::string> cells;
-  std::string cur;
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    if (c == sep && !quoted) {
-      cells.push_back(unquote(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  cells.push_back(unquote(cur));
-  return cells;
+  return split_csv_line(line, CsvDialect::tester_export, sep);
 }
 
 // Lower-case ASCII folding of a column name: the micro sign becomes 'u', other non-ASCII bytes

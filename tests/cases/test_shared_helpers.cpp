@@ -54,6 +54,17 @@ TEST(CsvLine, HandWrittenDialectTrimsAndHonoursQuotes) {
   EXPECT_EQ(split_csv_line("a,,", CsvDialect::hand_written), (std::vector<std::string>{"a", "", ""}));
 }
 
+TEST(CsvLine, TesterExportDialectUnquotesFieldsAndKeepsStrayQuotes) {
+  // Bluehill quotes every number; semicolon exports with decimal commas; a stray quote stays in
+  // its field so that the number check refuses it instead of reading 5.
+  EXPECT_EQ(split_csv_line("\"0.10\",\"1,5\" , \" 3 \"", CsvDialect::tester_export),
+            (std::vector<std::string>{"0.10", "1,5", "3"}));
+  EXPECT_EQ(split_csv_line("0,5;0,01; 0,0002", CsvDialect::tester_export, ';'),
+            (std::vector<std::string>{"0,5", "0,01", "0,0002"}));
+  EXPECT_EQ(split_csv_line("5\",6", CsvDialect::tester_export), (std::vector<std::string>{"5\",6"}));
+  EXPECT_EQ(split_csv_line("a\tb", CsvDialect::tester_export, '\t'), (std::vector<std::string>{"a", "b"}));
+}
+
 TEST(ParallelFor, EveryItemOnceAndTheSameResultForAnyThreadCount) {
   const std::size_t n = 1000;
   auto run = [&](int threads) {
