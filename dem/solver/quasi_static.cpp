@@ -235,6 +235,7 @@ struct InterfaceLoads {
   Vec12 on_bodies;
   Quat frame;
   Vec6 displacement;
+  Vec3 arm_a, arm_b;  // from each body's centre to the interface centre
 };
 
 InterfaceLoads interface_loads(const BondInterface& f, const Quat& formation_a, const Quat& formation_b,
@@ -246,6 +247,8 @@ InterfaceLoads interface_loads(const BondInterface& f, const Quat& formation_a, 
   const Mat3 Rf = out.frame.toRotationMatrix();
   const Vec3 ca = a.x + a.R * f.centre_a, cb = b.x + b.R * f.centre_b;
   const Vec3 c = 0.5 * (ca + cb), ra = c - a.x, rb = c - b.x;
+  out.arm_a = ra;
+  out.arm_b = rb;
   out.displacement << Rf.transpose() * (cb - ca), Rf.transpose() * phi;
   const Vec6 load = -(f.stiffness * out.displacement);
   const Vec3 F = Rf * load.head<3>(), M = Rf * load.tail<3>();
@@ -332,9 +335,8 @@ void QuasiStaticSolver::add_bond_interfaces(bool with_tangent) {
     // The material tangent leaves out the loads' own rotation and lever-arm changes; at large
     // deflections with axial force (friction at the supports) Newton then contracted by only ~0.95
     // per iteration and needed thousands of iterations per increment: the consistent one there.
-    const Mat3 Rf = f.frame.toRotationMatrix();
-    const Vec3 ca = pa.x + pa.R * f.centre_a, cb = pb.x + pb.R * f.centre_b;
-    const Vec3 c = 0.5 * (ca + cb), ra = c - pa.x, rb = c - pb.x;
+    const Mat3 Rf = L.frame.toRotationMatrix();
+    const Vec3 &ra = L.arm_a, &rb = L.arm_b;
     const Mat12 KT = geometric_terms_matter(f, L, ra, rb) ? consistent_tangent(f, qfa, qfb, pa, pb, L, Rf, ra, rb)
                                                           : material_tangent(f, Rf, ra, rb);
     tangent_->add(f.body_a, KT.block<6, 6>(0, 0));
