@@ -216,7 +216,6 @@ double QuasiStaticSolver::evaluate(bool with_tangent) {
   return scaled.norm();
 }
 
-/// Bond interfaces, total co-rotated form.
 namespace {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
@@ -234,6 +233,7 @@ struct Pose {
 struct InterfaceLoads {
   Vec12 on_bodies;
   Quat frame;
+  Mat3 frame_rotation;  // of `frame`
   Vec6 displacement;
   Vec3 arm_a, arm_b;  // from each body's centre to the interface centre
 };
@@ -244,7 +244,8 @@ InterfaceLoads interface_loads(const BondInterface& f, const Quat& formation_a, 
   const Vec3 phi = log_rotation(dqb * dqa.conjugate());  // relative rotation since formation
   InterfaceLoads out;
   out.frame = (exp_rotation(0.5 * phi) * dqa).normalized();
-  const Mat3 Rf = out.frame.toRotationMatrix();
+  out.frame_rotation = out.frame.toRotationMatrix();
+  const Mat3& Rf = out.frame_rotation;
   const Vec3 ca = a.x + a.R * f.centre_a, cb = b.x + b.R * f.centre_b;
   const Vec3 c = 0.5 * (ca + cb), ra = c - a.x, rb = c - b.x;
   out.arm_a = ra;
@@ -259,8 +260,10 @@ InterfaceLoads interface_loads(const BondInterface& f, const Quat& formation_a, 
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
 /// The material tangent G^T (R K R^T) G: the interface's stiffness, turned with its frame, on the
-/// bodies' motions at the lever arms ra, rb (loads' own rotation and lever-arm changes left out).
-Mat12 material_tangent(const BondInterface& f, const Mat3& Rf, const Vec3& ra, const Vec3& rb) {
+/// bodies' motions at the lever arms (the loads' own rotation and lever-arm changes left out).
+Mat12 material_tangent(const BondInterface& f, const InterfaceLoads& L) {
+  const Mat3& Rf = L.frame_rotation;
+  const Vec3 &ra = L.arm_a, &rb = L.arm_b;
   Mat6 Rw = Mat6::Zero();
   Rw.block<3, 3>(0, 0) = Rf;
   Rw.block<3, 3>(3, 3) = Rf;
@@ -280,7 +283,9 @@ Mat12 material_tangent(const BondInterface& f, const Mat3& Rf, const Vec3& ra, c
 /// map, the half-way frame, the rotated centres) by forward differences of the same loads, each
 /// rotation perturbed as apply_step moves it.
 Mat12 consistent_tangent(const BondInterface& f, const Quat& formation_a, const Quat& formation_b, const Pose& pa,
-                         const Pose& pb, const InterfaceLoads& L, const Mat3& Rf, const Vec3& ra, const Vec3& rb) {
+                         const Pose& pb, const InterfaceLoads& L) {
+  const Mat3& Rf = L.frame_rotation;
+  const Vec3 &ra = L.arm_a, &rb = L.arm_b;
   Mat12 KT;
   const Vec3 F = -L.on_bodies.head<3>();
   const Eigen::Matrix<double, 6, 3> dload_du_t = -f.stiffness.leftCols<3>();
@@ -310,14 +315,16 @@ Mat12 consistent_tangent(const BondInterface& f, const Quat& formation_a, const 
 /// Whether the loads' geometric terms (their moment |M| + |F| (|ra| + |rb|), per radian) reach 1e-3
 /// of the interface's weakest rotational stiffness: below, the material tangent's Newton steps
 /// still contract the residual by ~1000x per iteration (and cost a sixth of the consistent one's).
-bool geometric_terms_matter(const BondInterface& f, const InterfaceLoads& L, const Vec3& ra, const Vec3& rb) {
+bool geometric_terms_matter(const BondInterface& f, const InterfaceLoads& L) {
   const double k_rot = f.stiffness.diagonal().tail<3>().minCoeff();
-  const double geometric = L.on_bodies.segment<3>(3).norm() + L.on_bodies.head<3>().norm() * (ra.norm() + rb.norm());
+  const double geometric =
+      L.on_bodies.segment<3>(3).norm() + L.on_bodies.head<3>().norm() * (L.arm_a.norm() + L.arm_b.norm());
   return geometric > 1e-3 * k_rot;
 }
 
 }  // namespace
 
+/// Bond interfaces, total co-rotated form.
 void QuasiStaticSolver::add_bond_interfaces(bool with_tangent) {
   for (std::size_t k = 0; k < interfaces_.size(); ++k) {
     BondInterface& f = interfaces_[k];
@@ -335,10 +342,7 @@ void QuasiStaticSolver::add_bond_interfaces(bool with_tangent) {
     // The material tangent leaves out the loads' own rotation and lever-arm changes; at large
     // deflections with axial force (friction at the supports) Newton then contracted by only ~0.95
     // per iteration and needed thousands of iterations per increment: the consistent one there.
-    const Mat3 Rf = L.frame.toRotationMatrix();
-    const Vec3 &ra = L.arm_a, &rb = L.arm_b;
-    const Mat12 KT = geometric_terms_matter(f, L, ra, rb) ? consistent_tangent(f, qfa, qfb, pa, pb, L, Rf, ra, rb)
-                                                          : material_tangent(f, Rf, ra, rb);
+    const Mat12 KT = geometric_terms_matter(f, L) ? consistent_tangent(f, qfa, qfb, pa, pb, L) : material_tangent(f, L);
     tangent_->add(f.body_a, KT.block<6, 6>(0, 0));
     tangent_->add(f.body_b, KT.block<6, 6>(6, 6));
     tangent_->add(tangent_->interface_blocks[k][0], KT.block<6, 6>(0, 6));

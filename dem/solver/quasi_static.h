@@ -9,15 +9,16 @@
 // interface centre and the relative rotation, both in the frame half-way between the two bodies'
 // rotations since bond formation; to first order in the rotations this is the explicit route's
 // incremental Eq. 1.  Contacts: contact/hertz_mindlin.h's static_force (Mindlin history and Coulomb
-// return mapping, rolling resistance).  Newton's method with the analytic tangent (bond springs;
-// Hertz normal stiffness and the turning of the normal on curved walls; Mindlin stick or the
-// consistent slip tangent; rolling), factorised by LU (friction makes it unsymmetric): LAPACK's
-// band LU for a chain of bodies, Eigen's SparseLU otherwise; a backtracking line search and a bound
-// on the step.  Directions nothing resists (a frictionless straw sliding along a wall) are
-// regularised in the step only, never in the residual.  An increment that does not converge is
-// halved; a bond that reaches its strength inside an increment breaks at the load where it does
-// (the increment is cut there), then the bodies are re-equilibrated at that load before loading
-// goes on.  When halving no longer helps, the run stops with an explanation (loss of equilibrium:
+// return mapping, rolling resistance).  Newton's method with the tangent of the same laws (bond
+// springs, plus the loads' own rotation and lever arms where the bonds carry load, their rotation
+// columns by differences of the same loads; Hertz normal stiffness and the turning of the normal on
+// curved walls; Mindlin stick or the consistent slip tangent; rolling), factorised by LU (friction
+// makes it unsymmetric): LAPACK's band LU for a chain of bodies, Eigen's SparseLU otherwise; a
+// backtracking line search and a bound on the step.  Directions nothing resists (a frictionless
+// straw sliding along a wall) are regularised in the step only, never in the residual.  An
+// increment that does not converge is halved; a bond that reaches its strength inside an
+// increment breaks at the load where it does (the increment is cut there), then the bodies are
+// re-equilibrated at that load before loading goes on.  When halving no longer helps, the run stops with an explanation (loss of equilibrium:
 // snap-through, a breakage cascade, a body left free).
 #pragma once
 
