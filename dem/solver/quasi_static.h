@@ -18,8 +18,9 @@
 // straw sliding along a wall) are regularised in the step only, never in the residual.  An
 // increment that does not converge is halved; a bond that reaches its strength inside an
 // increment breaks at the load where it does (the increment is cut there), then the bodies are
-// re-equilibrated at that load before loading goes on.  When halving no longer helps, the run stops with an explanation (loss of equilibrium:
-// snap-through, a breakage cascade, a body left free).
+// re-equilibrated at that load before loading goes on.  When halving no longer helps, the run
+// stops with an explanation (loss of equilibrium: snap-through, a breakage cascade, a body left
+// free).
 #pragma once
 
 #include <functional>
