@@ -151,13 +151,13 @@ void System::wall_forces() {
       continue;
     }
     ++n_wall_contacts_;
-    const double Rs = std::isinf(ct->wall_radius) ? sp.radius
-                                                  : sp.radius * ct->wall_radius / (sp.radius + ct->wall_radius);
+    const double Rs =
+        std::isinf(ct->wall_radius) ? sp.radius : sp.radius * ct->wall_radius / (sp.radius + ct->wall_radius);
     const Vec3 cp = c - (sp.radius - 0.5 * ct->overlap) * ct->normal;
     const Vec3 arm = cp - b.x;
     const Vec3 v_rel = b.v + b.w.cross(arm) - w.velocity;
-    const ContactForce f = sphere_wall->compute(ct->overlap, ct->normal, v_rel, b.w, Rs, b.mass, sp.radius, dt,
-                                                wall_history_[k]);
+    const ContactForce f =
+        sphere_wall->compute(ct->overlap, ct->normal, v_rel, b.w, Rs, b.mass, sp.radius, dt, wall_history_[k]);
     F_[sp.body] += f.force;
     T_[sp.body] += arm.cross(f.force) + f.rolling_torque;
     w.force -= f.force;
@@ -226,9 +226,19 @@ void System::bond_forces() {
     return;
   }
   if (!per_bond_list_.empty()) bonds_one_by_one(&per_bond_list_);
+  // Two stages: the interfaces' steps are independent (the processor overlaps them); their loads
+  // are then added in interface order, as one loop over both would.
+  interface_loads_.resize(interfaces_.size());
+  for (std::size_t k = 0; k < interfaces_.size(); ++k)
+    if (!interfaces_[k].per_bond) interface_loads_[k] = step_interface(interfaces_[k], *bond_law, bodies, R_, dt);
   bool handed_over = false;
-  for (auto& f : interfaces_) {
-    if (f.per_bond || step_interface(f, *bond_law, bodies, R_, dt, F_, T_)) continue;
+  for (std::size_t k = 0; k < interfaces_.size(); ++k) {
+    BondInterface& f = interfaces_[k];
+    if (f.per_bond) continue;
+    if (!interface_loads_[k].may_break) {
+      add_interface_loads(f, interface_loads_[k], F_, T_);
+      continue;
+    }
     broken_bonds += hand_loads_to_bonds(f, *bond_law, bonds, bodies, R_, F_, T_);
     handed_over = true;
   }
@@ -276,10 +286,9 @@ void System::step() {
   max_contact_stiffness_ = 0;
   if (sphere_wall) wall_forces();
   if (sphere_sphere) sphere_forces();
-  for (std::size_t i = 0; i < nb; ++i) {
-    if (local_damping > 0) apply_local_damping(bodies[i], local_damping, F_[i], T_[i]);
-    advance(bodies[i], F_[i], T_[i], dt);
-  }
+  if (local_damping > 0)
+    for (std::size_t i = 0; i < nb; ++i) apply_local_damping(bodies[i], local_damping, F_[i], T_[i]);
+  advance_all(bodies, F_, T_, dt);
   for (auto& w : walls) w.origin += dt * w.velocity;
   time += dt;
   ++step_count;

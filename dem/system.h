@@ -81,10 +81,10 @@ class System {
   BondSet bonds;
   std::optional<ParallelBondLaw> bond_law;
   std::vector<Wall> walls;
-  std::vector<WallLoad> wall_loads;  // of the last force evaluation (explicit step or quasi-static solve)
+  std::vector<WallLoad> wall_loads;           // of the last force evaluation (explicit step or quasi-static solve)
   std::optional<HertzMindlin> sphere_wall;    // contact law sphere-wall
   std::optional<HertzMindlin> sphere_sphere;  // contact law between spheres of different bodies
-  bool skip_bonded_pairs = true;  // no sphere-sphere contact between bodies joined by a bond
+  bool skip_bonded_pairs = true;              // no sphere-sphere contact between bodies joined by a bond
   /// Threads for the bond update.  The bonds are always cut into the same two halves, each summed
   /// into its own accumulators and added in a fixed order, so results do not depend on this.
   int threads = 1;
@@ -131,7 +131,8 @@ class System {
 
   std::vector<Mat3> R_;
   std::vector<BondInterface> interfaces_;
-  std::vector<int> per_bond_list_;  // interface mode: the bonds of interfaces evaluated bond by bond
+  std::vector<InterfaceStepLoads> interface_loads_;  // scratch of bond_forces()
+  std::vector<int> per_bond_list_;                   // interface mode: the bonds of interfaces evaluated bond by bond
   void collect_per_bond_list();
   std::vector<Vec3> F_, T_;
   std::vector<Vec3> half_F_[2], half_T_[2];  // bond forces of each half of the bonds
@@ -151,7 +152,7 @@ class System {
   std::vector<Vec3> wall_history_;                    // aligned with wall_candidates_
   std::vector<std::pair<int, int>> pair_candidates_;  // (sphere, sphere), sorted
   std::vector<Vec3> pair_history_;
-  std::vector<std::pair<int, int>> bonded_bodies_;    // sorted (a < b)
+  std::vector<std::pair<int, int>> bonded_bodies_;  // sorted (a < b)
   LinkedCells cells_;
   std::vector<Vec3> scratch_x_;
   std::vector<double> scratch_r_;

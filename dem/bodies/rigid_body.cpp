@@ -8,12 +8,6 @@ namespace {
 double sign(double v) { return (v > 0) - (v < 0); }
 }  // namespace
 
-Vec3 RigidBody::angular_velocity(const Quat& orientation, const Vec3& L_world) const {
-  // Two quaternion rotations of a vector cost less than building R and two products (every step).
-  const Vec3 Lb = orientation.conjugate() * L_world;
-  return orientation * Lb.cwiseQuotient(principal_inertia);
-}
-
 void RigidBody::set_angular_velocity(const Vec3& w_world) {
   const Mat3 R = rotation();
   L = R * principal_inertia.cwiseProduct(R.transpose() * w_world);
@@ -43,6 +37,25 @@ void advance(RigidBody& b, const Vec3& force, const Vec3& torque, double dt) {
     b.w = b.angular_velocity(q_mid, b.L);
     b.q = (exp_rotation(dt * b.w) * b.q).normalized();
   }
+}
+
+[[gnu::flatten]] void advance_all(std::vector<RigidBody>& bodies, const std::vector<Vec3>& force,
+                                  const std::vector<Vec3>& torque, double dt) {
+  const std::size_t n = bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {  // translation, and omega from L at the start orientation
+    RigidBody& b = bodies[i];
+    if (!b.fixed_translation) {
+      b.v += (dt / b.mass) * force[i];
+      b.x += dt * b.v;
+    }
+    if (b.fixed_rotation) continue;
+    b.L += dt * torque[i];
+    b.w = b.angular_velocity(b.q, b.L);
+  }
+  for (RigidBody& b : bodies)  // omega at the predicted mid-step orientation
+    if (!b.fixed_rotation) b.w = b.angular_velocity(exp_rotation(0.5 * dt * b.w) * b.q, b.L);
+  for (RigidBody& b : bodies)
+    if (!b.fixed_rotation) b.q = (exp_rotation(dt * b.w) * b.q).normalized();
 }
 
 }  // namespace straw::dem

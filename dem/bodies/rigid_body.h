@@ -7,6 +7,8 @@
 // corrector), so a free asymmetric body precesses correctly instead of spinning about a fixed axis.
 #pragma once
 
+#include <vector>
+
 #include "dem/core/types.h"
 
 namespace straw::dem {
@@ -25,8 +27,11 @@ struct RigidBody {
 
   Mat3 rotation() const { return q.toRotationMatrix(); }
   double weight_mass() const { return gravity_mass > 0 ? gravity_mass : mass; }
-  /// omega = R I^-1 R^T L for a given orientation.
-  Vec3 angular_velocity(const Quat& orientation, const Vec3& L_world) const;
+  /// omega = R I^-1 R^T L for a given orientation (two quaternion rotations of a vector cost less
+  /// than building R and two products: this runs twice per body and step).
+  Vec3 angular_velocity(const Quat& orientation, const Vec3& L_world) const {
+    return orientation * (orientation.conjugate() * L_world).cwiseQuotient(principal_inertia);
+  }
   /// Set the angular velocity (world) and the matching angular momentum.
   void set_angular_velocity(const Vec3& w_world);
   double kinetic_energy() const;
@@ -39,5 +44,11 @@ void apply_local_damping(const RigidBody& b, double alpha, Vec3& force, Vec3& to
 
 /// One leapfrog step: v, L at t+dt/2, x, q at t+dt, from the force and torque at t.
 void advance(RigidBody& b, const Vec3& force, const Vec3& torque, double dt);
+
+/// The same step for every body (body i by force[i], torque[i]), bit for bit as advance() body by
+/// body, but in stages across the bodies: each body's step is a chain of dependent square roots
+/// and divisions, and stages of independent bodies let the processor overlap those chains.
+void advance_all(std::vector<RigidBody>& bodies, const std::vector<Vec3>& force, const std::vector<Vec3>& torque,
+                 double dt);
 
 }  // namespace straw::dem

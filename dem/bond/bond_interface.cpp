@@ -99,8 +99,8 @@ Vec3 interface_centre(const BondInterface& f, const std::vector<RigidBody>& bodi
   return 0.5 * ((bodies[f.body_a].x + R[f.body_a] * f.centre_a) + (bodies[f.body_b].x + R[f.body_b] * f.centre_b));
 }
 
-void interface_bond_loads(const BondInterface& f, const ParallelBondLaw& law, std::size_t j, const Vec6& u,
-                          Vec3& force, Vec3& moment) {
+void interface_bond_loads(const BondInterface& f, const ParallelBondLaw& law, std::size_t j, const Vec6& u, Vec3& force,
+                          Vec3& moment) {
   Mat3 K_F, K_M;
   bond_springs(law, f.normal[j], K_F, K_M);
   const Vec3 u_t = u.head<3>(), u_r = u.tail<3>();
@@ -108,8 +108,9 @@ void interface_bond_loads(const BondInterface& f, const ParallelBondLaw& law, st
   moment = -(K_M * u_r);
 }
 
-bool step_interface(BondInterface& f, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
-                    const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
+[[gnu::flatten]] InterfaceStepLoads step_interface(BondInterface& f, const ParallelBondLaw& law,
+                                                   const std::vector<RigidBody>& bodies, const std::vector<Mat3>& R,
+                                                   double dt) {
   const RigidBody& A = bodies[f.body_a];
   const RigidBody& Bd = bodies[f.body_b];
   // Co-rotate with the mean spin of the two bodies (as each bond's stored loads are rotated).
@@ -121,17 +122,19 @@ bool step_interface(BondInterface& f, const ParallelBondLaw& law, const std::vec
   const Vec3 w_rel = Bd.w - A.w;
   f.displacement.head<3>() += dt * (Rf.transpose() * v_rel);
   f.displacement.tail<3>() += dt * (Rf.transpose() * w_rel);
+  InterfaceStepLoads out;
   const BondParameters& p = law.parameters();
   if (sigma_upper_bound(f, f.displacement) >= p.critical_normal_stress_Pa ||
-      tau_upper_bound(f, f.displacement) >= p.critical_shear_stress_Pa)
-    return false;
+      tau_upper_bound(f, f.displacement) >= p.critical_shear_stress_Pa) {
+    out.may_break = true;
+    return out;
+  }
   const Vec6 loads = -(f.stiffness * f.displacement);
   const Vec3 F = Rf * loads.head<3>(), M = Rf * loads.tail<3>();
-  force[f.body_b] += F;
-  torque[f.body_b] += rb.cross(F) + M;
-  force[f.body_a] -= F;
-  torque[f.body_a] -= ra.cross(F) + M;
-  return true;
+  out.force_b = F;
+  out.torque_b = rb.cross(F) + M;
+  out.torque_a = ra.cross(F) + M;
+  return out;
 }
 
 void write_bond_loads(const BondInterface& f, const ParallelBondLaw& law, BondSet& B,
@@ -150,9 +153,8 @@ void write_bond_loads(const BondInterface& f, const ParallelBondLaw& law, BondSe
   }
 }
 
-int hand_loads_to_bonds(BondInterface& f, const ParallelBondLaw& law, BondSet& B,
-                        const std::vector<RigidBody>& bodies, const std::vector<Mat3>& R, std::vector<Vec3>& force,
-                        std::vector<Vec3>& torque) {
+int hand_loads_to_bonds(BondInterface& f, const ParallelBondLaw& law, BondSet& B, const std::vector<RigidBody>& bodies,
+                        const std::vector<Mat3>& R, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
   write_bond_loads(f, law, B, bodies, R);
   f.per_bond = true;
   int broken = 0;

@@ -29,17 +29,17 @@ std::string to_string(BondEvaluation e);
 
 struct BondInterface {
   int body_a = -1, body_b = -1;
-  std::vector<int> bonds;       // indices into the BondSet
-  std::vector<double> sign;     // +1 if the bond's body_b is the interface's body_b, else -1
-  std::vector<Vec3> offset;     // d_i, interface frame at formation
-  std::vector<Vec3> normal;     // n_i, interface frame at formation
+  std::vector<int> bonds;                                 // indices into the BondSet
+  std::vector<double> sign;                               // +1 if the bond's body_b is the interface's body_b, else -1
+  std::vector<Vec3> offset;                               // d_i, interface frame at formation
+  std::vector<Vec3> normal;                               // n_i, interface frame at formation
   Vec3 centre_a = Vec3::Zero(), centre_b = Vec3::Zero();  // c in body a's / b's own frame
   Mat6 stiffness = Mat6::Zero();                          // K (interface frame)
   Vec6 sigma_bound = Vec6::Zero(), tau_bound = Vec6::Zero();  // Pa per unit |u_k|
   // State.
-  Quat frame = Quat::Identity();  // interface frame -> world (co-rotated)
+  Quat frame = Quat::Identity();     // interface frame -> world (co-rotated)
   Vec6 displacement = Vec6::Zero();  // u = (u_t, u_r), interface frame
-  bool per_bond = false;          // handed to its bonds: evaluated bond by bond from then on
+  bool per_bond = false;             // handed to its bonds: evaluated bond by bond from then on
 };
 
 /// The intact bonds of `bonds` grouped by the pair of bodies they join, each group summed into one
@@ -55,19 +55,34 @@ void refresh_interface_stiffness(BondInterface& f, const ParallelBondLaw& law, c
 Vec3 interface_centre(const BondInterface& f, const std::vector<RigidBody>& bodies, const std::vector<Mat3>& R);
 
 /// Loads of bond j of the interface (j indexes f.bonds), on the interface's body b, interface frame.
-void interface_bond_loads(const BondInterface& f, const ParallelBondLaw& law, std::size_t j, const Vec6& u,
-                          Vec3& force, Vec3& moment);
+void interface_bond_loads(const BondInterface& f, const ParallelBondLaw& law, std::size_t j, const Vec6& u, Vec3& force,
+                          Vec3& moment);
 
 /// The largest Eq. 4 and Eq. 5 stresses any bond of the interface can carry at u (upper bounds).
 inline double sigma_upper_bound(const BondInterface& f, const Vec6& u) { return f.sigma_bound.dot(u.cwiseAbs()); }
 inline double tau_upper_bound(const BondInterface& f, const Vec6& u) { return f.tau_bound.dot(u.cwiseAbs()); }
 
+/// The loads one explicit step of an aggregated interface puts on its two bodies (world).
+struct InterfaceStepLoads {
+  Vec3 force_b = Vec3::Zero();  // on body b (body a takes -force_b)
+  Vec3 torque_b = Vec3::Zero(), torque_a = Vec3::Zero();
+  bool may_break = false;  // some bond may reach a strength at the new u: nothing to add
+};
+
 /// One explicit step of an aggregated interface: co-rotate the frame, add the step's relative
-/// motion to u, and add the interface's force and torque on both bodies.  Returns false if, at the
-/// new u, some bond may reach a strength: then nothing was added and the caller hands the loads to
-/// the bonds (hand_loads_to_bonds).
-bool step_interface(BondInterface& f, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
-                    const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque);
+/// motion to u, and return the interface's loads on both bodies, or may_break if, at the new u,
+/// some bond may reach a strength (the caller then hands the loads to the bonds,
+/// hand_loads_to_bonds).
+InterfaceStepLoads step_interface(BondInterface& f, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
+                                  const std::vector<Mat3>& R, double dt);
+
+inline void add_interface_loads(const BondInterface& f, const InterfaceStepLoads& l, std::vector<Vec3>& force,
+                                std::vector<Vec3>& torque) {
+  force[f.body_b] += l.force_b;
+  torque[f.body_b] += l.torque_b;
+  force[f.body_a] -= l.force_b;
+  torque[f.body_a] -= l.torque_a;
+}
 
 /// Write the loads each bond of the interface carries at the interface's current u into the
 /// BondSet (world vectors, with the bonds' current axes), as the per-bond law stores them.

@@ -18,8 +18,8 @@ std::string to_string(BondPairing p) {
 
 ParallelBondLaw::ParallelBondLaw(const BondParameters& p, BondPairing pairing) : p_(p), pairing_(pairing) {
   const double R = p.disk_radius_m;
-  A_ = std::numbers::pi * R * R;                 // Eq. 2
-  J_ = 0.5 * std::numbers::pi * R * R * R * R;   // Eq. 3
+  A_ = std::numbers::pi * R * R;                // Eq. 2
+  J_ = 0.5 * std::numbers::pi * R * R * R * R;  // Eq. 3
   inv_A_ = 1.0 / A_;
   R_over_J_ = R / J_;
   kn_A_ = p.normal_stiffness_per_area_N_per_m3 * A_;
@@ -28,8 +28,8 @@ ParallelBondLaw::ParallelBondLaw(const BondParameters& p, BondPairing pairing) :
     k_bend_ = p.normal_stiffness_per_area_N_per_m3 * 0.5 * J_;  // k_nb I, I = J/2
     k_twist_ = p.shear_stiffness_per_area_N_per_m3 * J_;        // k_tb J
   } else {
-    k_bend_ = p.shear_stiffness_per_area_N_per_m3 * J_;   // Eq. 1 as printed: M_t with k_tb J
-    k_twist_ = p.normal_stiffness_per_area_N_per_m3 * J_; // Eq. 1 as printed: M_n with k_nb J
+    k_bend_ = p.shear_stiffness_per_area_N_per_m3 * J_;    // Eq. 1 as printed: M_t with k_tb J
+    k_twist_ = p.normal_stiffness_per_area_N_per_m3 * J_;  // Eq. 1 as printed: M_n with k_nb J
   }
 }
 
@@ -65,8 +65,7 @@ void BondSet::add(int a, int b, const Vec3& pa, const Vec3& pb, const std::vecto
 }
 
 int update_bonds(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
-                 const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force,
-                 std::vector<Vec3>& torque) {
+                 const std::vector<Mat3>& R, double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
   transform_bond_points(B, R);
   return update_bond_range(B, law, bodies, dt, 0, B.size(), force, torque);
 }
@@ -153,9 +152,11 @@ inline bool update_one_bond(BondSet& B, std::size_t i, const ParallelBondLaw& la
 
 }  // namespace
 
-int update_bond_range(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
-                      double dt, std::size_t begin, std::size_t end, std::vector<Vec3>& force,
-                      std::vector<Vec3>& torque) {
+// flatten: the bond update and Eigen's small-vector kernels inlined whatever the translation unit
+// around them (GCC's inlining budget otherwise drops some of them when unrelated code changes).
+[[gnu::flatten]] int update_bond_range(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
+                                       double dt, std::size_t begin, std::size_t end, std::vector<Vec3>& force,
+                                       std::vector<Vec3>& torque) {
   const BreakagePrecheck pre(law);
   int newly_broken = 0;
   for (std::size_t i = begin; i < end; ++i)
@@ -163,8 +164,9 @@ int update_bond_range(BondSet& B, const ParallelBondLaw& law, const std::vector<
   return newly_broken;
 }
 
-int update_bond_list(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies, double dt,
-                     const int* first, const int* last, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
+[[gnu::flatten]] int update_bond_list(BondSet& B, const ParallelBondLaw& law, const std::vector<RigidBody>& bodies,
+                                      double dt, const int* first, const int* last, std::vector<Vec3>& force,
+                                      std::vector<Vec3>& torque) {
   const BreakagePrecheck pre(law);
   int newly_broken = 0;
   for (const int* p = first; p != last; ++p) {

@@ -114,6 +114,44 @@ TEST(Energy, FreeAsymmetricClumpConservesEnergyAndMomentum) {
   EXPECT_NEAR((s.bodies[0].L - L0).norm(), 0.0, 1e-12 * L0.norm());
 }
 
+TEST(Leapfrog, StagedStepOfAllBodiesIsBitForBitTheBodyByBodyStep) {
+  // advance_all (the engine's) against advance body by body (the integrator as written): random
+  // asymmetric bodies, some with translation or rotation held, random loads, 50 steps.
+  std::mt19937 rng(4711);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<RigidBody> staged(7);
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    RigidBody& b = staged[i];
+    b.mass = 1e-4 * (2 + u(rng));
+    b.principal_inertia = Vec3(1e-9 * (2 + u(rng)), 2e-9 * (2 + u(rng)), 3e-9 * (2 + u(rng)));
+    b.x = Vec3(u(rng), u(rng), u(rng));
+    b.v = Vec3(u(rng), u(rng), u(rng));
+    b.q = Quat(u(rng), u(rng), u(rng), u(rng)).normalized();
+    b.set_angular_velocity(Vec3(100 * u(rng), 100 * u(rng), 2000 * u(rng)));  // one step also > 1e-3 rad
+    b.fixed_translation = i == 2;
+    b.fixed_rotation = i == 4;
+  }
+  std::vector<RigidBody> one_by_one = staged;
+  const double dt = 1e-6;
+  for (int step = 0; step < 50; ++step) {
+    std::vector<Vec3> F(staged.size()), T(staged.size());
+    for (std::size_t i = 0; i < staged.size(); ++i) {
+      F[i] = Vec3(u(rng), u(rng), u(rng));
+      T[i] = 1e-6 * Vec3(u(rng), u(rng), u(rng));
+    }
+    advance_all(staged, F, T, dt);
+    for (std::size_t i = 0; i < one_by_one.size(); ++i) advance(one_by_one[i], F[i], T[i], dt);
+  }
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    EXPECT_EQ(staged[i].x, one_by_one[i].x) << i;
+    EXPECT_EQ(staged[i].v, one_by_one[i].v) << i;
+    EXPECT_EQ(staged[i].L, one_by_one[i].L) << i;
+    EXPECT_EQ(staged[i].w, one_by_one[i].w) << i;
+    EXPECT_EQ(staged[i].q.coeffs(), one_by_one[i].q.coeffs()) << i;
+  }
+  EXPECT_NE(staged[0].q.coeffs(), Quat::Identity().coeffs());
+}
+
 TEST(Energy, VibratingBondedChainWithoutDamping) {
   straw::dem::BondParameters p;
   p.disk_radius_m = 1e-3;

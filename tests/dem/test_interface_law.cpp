@@ -73,7 +73,9 @@ TEST(InterfaceLaw, FirstStepEqualsTheSumOfItsBonds) {
     }
   update_bonds(per_bond.bonds, law, per_bond.bodies, per_bond.rotations(), dt, F1, T1);
   ASSERT_EQ(f.size(), 1u);
-  ASSERT_TRUE(step_interface(f[0], law, summed.bodies, summed.rotations(), dt, F2, T2));
+  const InterfaceStepLoads loads = step_interface(f[0], law, summed.bodies, summed.rotations(), dt);
+  ASSERT_FALSE(loads.may_break);
+  add_interface_loads(f[0], loads, F2, T2);
   // The bonds' own law turns each bond's axis by the step's deformation (strain ~ dt v / l); the
   // interface's is linear: they agree to first order, i.e. to within a few times that strain.
   double strain = 0;
@@ -110,7 +112,9 @@ TEST(InterfaceLaw, RigidRotationNeitherCreatesNorLosesLoad) {
   auto step = [&](std::vector<Vec3>& F, std::vector<Vec3>& T) {
     F.assign(2, Vec3::Zero());
     T.assign(2, Vec3::Zero());
-    ASSERT_TRUE(step_interface(f[0], law, s.bodies, s.rotations(), dt, F, T));
+    const InterfaceStepLoads loads = step_interface(f[0], law, s.bodies, s.rotations(), dt);
+    ASSERT_FALSE(loads.may_break);
+    add_interface_loads(f[0], loads, F, T);
   };
   std::vector<Vec3> F, T;
   s.bodies[1].v = Vec3(1e-3, 2e-3, -1e-3);
