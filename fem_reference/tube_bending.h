@@ -45,6 +45,10 @@ struct TubeMaterial {
 enum class LoadModel { traction, contact };
 /// auto: direct below 60 000 unknowns (MUMPS is faster there), CG + AMG above (memory).
 enum class SolverKind { direct, cg_amg, automatic };
+/// Element stiffness: scalar_blocks sums the 3x3 gradient products of the scalar basis per
+/// quadrature point and applies C once per cell (~4x fewer operations at Q4); vector_shapes is
+/// step-8's loop over the vector shape functions' strains, kept to verify the other against.
+enum class AssemblyKind { scalar_blocks, vector_shapes };
 
 /// Discretisation and solver ([fem] of a case file).
 struct FemSettings {
@@ -60,6 +64,7 @@ struct FemSettings {
   double support_patch_length_m = 1e-3;  // axial extent of the support patch (centred on the edge)
   double support_patch_angle_rad = 1.0471975511965976;
   SolverKind solver = SolverKind::automatic;
+  AssemblyKind assembly = AssemblyKind::scalar_blocks;
   double solver_tolerance = 1e-12;  // relative residual of CG
   unsigned max_iterations = 5000;
   unsigned max_active_set_iterations = 40;

@@ -131,6 +131,108 @@ SymmetricTensor<4, dim> stiffness_tensor(const TubeMaterial& m) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Element stiffness K_ij = int eps_i : C : eps_j (C constant in the cell).
+
+class CellStiffness {
+ public:
+  CellStiffness(const Mapping<dim>& mapping, const FESystem<dim>& fe, const Quadrature<dim>& quad,
+                const SymmetricTensor<4, dim>& C, AssemblyKind kind)
+      : fe_(fe),
+        kind_(kind),
+        vector_values_(mapping, fe, quad, update_gradients | update_JxW_values),
+        scalar_values_(mapping, fe.base_element(0), quad, update_gradients | update_JxW_values),
+        nb_(fe.base_element(0).n_dofs_per_cell()),
+        eps_(fe.n_dofs_per_cell()),
+        sig_(fe.n_dofs_per_cell()),
+        grad_(3 * nb_),
+        G_(nb_ * 3 * 3 * nb_),
+        C_full_(C) {
+    for (unsigned a = 0; a < dim; ++a)
+      for (unsigned b = 0; b < dim; ++b)
+        for (unsigned k = 0; k < dim; ++k)
+          for (unsigned l = 0; l < dim; ++l) C_[a][b][k][l] = C[a][k][b][l];
+    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
+      component_.push_back(fe.system_to_component_index(i).first);
+      scalar_.push_back(fe.system_to_component_index(i).second);
+    }
+  }
+
+  void compute(const typename DoFHandler<dim>::active_cell_iterator& cell, FullMatrix<double>& Ke) {
+    if (kind_ == AssemblyKind::vector_shapes)
+      vector_shapes(cell, Ke);
+    else
+      scalar_blocks(cell, Ke);
+  }
+
+ private:
+  // step-8 with a general C: the strains of the vector shape functions at each quadrature point.
+  void vector_shapes(const typename DoFHandler<dim>::active_cell_iterator& cell, FullMatrix<double>& Ke) {
+    FEValues<dim>& fv = vector_values_;
+    fv.reinit(cell);
+    const unsigned n = fe_.n_dofs_per_cell();
+    const FEValuesExtractors::Vector u(0);
+    Ke = 0;
+    for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+      for (unsigned i = 0; i < n; ++i) {
+        eps_[i] = fv[u].symmetric_gradient(i, q);
+        sig_[i] = C_full_ * eps_[i];
+      }
+      const double JxW = fv.JxW(q);
+      for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = 0; j <= i; ++j) Ke(i, j) += (eps_[i] * sig_[j]) * JxW;
+    }
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i + 1; j < n; ++j) Ke(i, j) = Ke(j, i);
+  }
+
+  // Shape function i is phi_a(i) e_c(i), so eps_i : C : eps_j = sum_kl C_c(i) k c(j) l G_a(i)b(j),kl
+  // with G_ab,kl = int d_k phi_a d_l phi_b: the quadrature loop sums only the scalar basis's
+  // gradient products (contiguous axpys), C is applied once per cell.
+  void scalar_blocks(const typename DoFHandler<dim>::active_cell_iterator& cell, FullMatrix<double>& Ke) {
+    FEValues<dim>& fv = scalar_values_;
+    fv.reinit(typename Triangulation<dim>::cell_iterator(cell));
+    std::fill(G_.begin(), G_.end(), 0.0);
+    const unsigned m = 3 * nb_;
+    for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+      for (unsigned b = 0; b < nb_; ++b) {
+        const Tensor<1, dim> g = fv.shape_grad(b, q);
+        for (unsigned l = 0; l < dim; ++l) grad_[3 * b + l] = g[l];
+      }
+      const double JxW = fv.JxW(q);
+      for (unsigned a = 0; a < nb_; ++a)
+        for (unsigned k = 0; k < dim; ++k) {
+          const double w = JxW * grad_[3 * a + k];
+          double* row = &G_[(3 * a + k) * m];
+          for (unsigned r = 0; r < m; ++r) row[r] += w * grad_[r];
+        }
+    }
+    const unsigned n = fe_.n_dofs_per_cell();
+    for (unsigned i = 0; i < n; ++i) {
+      const unsigned ci = component_[i], a = scalar_[i];
+      for (unsigned j = 0; j <= i; ++j) {
+        const unsigned cj = component_[j], b = scalar_[j];
+        double s = 0;
+        for (unsigned k = 0; k < dim; ++k)
+          for (unsigned l = 0; l < dim; ++l) s += C_[ci][cj][k][l] * G_[(3 * a + k) * m + 3 * b + l];
+        Ke(i, j) = s;
+      }
+    }
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i + 1; j < n; ++j) Ke(i, j) = Ke(j, i);
+  }
+
+  const FESystem<dim>& fe_;
+  AssemblyKind kind_;
+  FEValues<dim> vector_values_, scalar_values_;
+  unsigned nb_;
+  std::vector<SymmetricTensor<2, dim>> eps_, sig_;
+  std::vector<double> grad_, G_;  // G_ row (a, k), column (b, l): row-major, 3 nb_ x 3 nb_
+  double C_[dim][dim][dim][dim];  // C_[c_i][c_j][k][l] = C_{c_i k c_j l}
+  SymmetricTensor<4, dim> C_full_;
+  std::vector<unsigned> component_, scalar_;
+};
+
+// ---------------------------------------------------------------------------------------------
 // Geometry of the quarter tube.
 
 struct TubeGeometry {
@@ -313,7 +415,7 @@ class TubeModel {
     rhs_.reinit(owned_, comm_);
   }
 
-  /// Stiffness a(u, v) = int eps(v) : C : eps(u) (step-8 with a general C).  The right-hand side
+  /// Stiffness a(u, v) = int eps(v) : C : eps(u) (CellStiffness per cell).  The right-hand side
   /// is assembled separately (traction patches, end moments).
   void assemble_matrix(const std::function<void(Vector<double>&, const typename DoFHandler<dim>::
                                                                     active_cell_iterator&)>& rhs,
@@ -323,28 +425,14 @@ class TubeModel {
     K = 0;
     rhs_ = 0;
     const QGauss<dim> quad(fe_.degree + 1);
-    FEValues<dim> fv(mapping_, fe_, quad, update_gradients | update_JxW_values);
     const unsigned n = fe_.n_dofs_per_cell();
     FullMatrix<double> Ke(n, n);
     Vector<double> fe_rhs(n);
     std::vector<types::global_dof_index> idx(n);
-    std::vector<SymmetricTensor<2, dim>> eps(n), sig(n);
-    const FEValuesExtractors::Vector u(0);
+    CellStiffness cell_stiffness(mapping_, fe_, quad, C_, case_.fem.assembly);
     for (const auto& cell : dofs_.active_cell_iterators()) {
       if (!cell->is_locally_owned()) continue;
-      fv.reinit(cell);
-      Ke = 0;
-      for (unsigned q = 0; q < quad.size(); ++q) {
-        for (unsigned i = 0; i < n; ++i) {
-          eps[i] = fv[u].symmetric_gradient(i, q);
-          sig[i] = C_ * eps[i];
-        }
-        const double JxW = fv.JxW(q);
-        for (unsigned i = 0; i < n; ++i)
-          for (unsigned j = 0; j <= i; ++j) Ke(i, j) += (eps[i] * sig[j]) * JxW;
-      }
-      for (unsigned i = 0; i < n; ++i)
-        for (unsigned j = i + 1; j < n; ++j) Ke(i, j) = Ke(j, i);
+      cell_stiffness.compute(cell, Ke);
       fe_rhs = 0;
       if (rhs) rhs(fe_rhs, cell);
       cell->get_dof_indices(idx);

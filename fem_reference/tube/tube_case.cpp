@@ -107,6 +107,9 @@ static FemSettings read_fem(const Table& root, const Specimen& sp, const Rig& ri
   f.solver = solver == "cg_amg"   ? SolverKind::cg_amg
              : solver == "direct" ? SolverKind::direct
                                   : SolverKind::automatic;
+  f.assembly = t.choice_or("assembly", {"scalar_blocks", "vector_shapes"}, "scalar_blocks") == "vector_shapes"
+                   ? AssemblyKind::vector_shapes
+                   : AssemblyKind::scalar_blocks;
   f.solver_tolerance = t.number_or("solver_tolerance", 1e-12, Bounds{0.0, 1e-3, true, false});
   f.max_iterations = static_cast<unsigned>(t.integer_or("max_iterations", 5000, 1, 1000000));
   f.max_active_set_iterations =

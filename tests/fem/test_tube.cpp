@@ -25,12 +25,9 @@ TubeCase with_span(TubeCase c, double span) {
 
 double compliance_beam(const TubeCase& c) { return 1.0 / run_tube_bending(c).slope_beam_N_per_m; }
 
-beam::TubeSection section(const TubeCase& c) {
-  return {c.specimen.outer_diameter_m, c.specimen.wall_thickness_m};
-}
+beam::TubeSection section(const TubeCase& c) { return {c.specimen.outer_diameter_m, c.specimen.wall_thickness_m}; }
 beam::BeamMaterial beam_material(const TubeCase& c) {
-  return beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa,
-                                                   c.material.nu_LT);
+  return beam::BeamMaterial::transversely_isotropic(c.material.E_L_Pa, c.material.G_LT_Pa, c.material.nu_LT);
 }
 }  // namespace
 
@@ -43,8 +40,8 @@ TEST(TubePureBending, ConvergesToTheExactSolutionAtTheOrderOfQ2) {
     const PureBendingResult r = run_pure_bending(c);
     l2.push_back({r.h_rel, r.l2_error_rel, r.dofs});
     h1.push_back({r.h_rel, r.h1_error_rel, r.dofs});
-    std::cout << "pure bending: refinement " << ref << ", " << r.dofs << " dofs: L2 error "
-              << r.l2_error_rel << ", H1 error " << r.h1_error_rel << "\n";
+    std::cout << "pure bending: refinement " << ref << ", " << r.dofs << " dofs: L2 error " << r.l2_error_rel
+              << ", H1 error " << r.h1_error_rel << "\n";
   }
   // Q2 on a curved MappingQ2 mesh: L2 error O(h^3), H1 error O(h^2).
   const auto p_l2 = observed_orders(l2), p_h1 = observed_orders(h1);
@@ -61,8 +58,8 @@ TEST(TubeBending, SectionAveragedSlopeWithinHalfPercentOfTimoshenko) {
     const TubeCase c = with_span(base, span);
     const TubeResult r = run_tube_bending(c);
     const double t = 1.0 / beam::timoshenko_compliance(span, section(c), beam_material(c));
-    std::cout << "span " << span * 1e3 << " mm: FE " << r.slope_beam_N_per_m * 1e-3
-              << " N/mm, Timoshenko " << t * 1e-3 << " N/mm\n";
+    std::cout << "span " << span * 1e3 << " mm: FE " << r.slope_beam_N_per_m * 1e-3 << " N/mm, Timoshenko " << t * 1e-3
+              << " N/mm\n";
     EXPECT_NEAR(r.slope_beam_N_per_m / t, 1.0, 5e-3) << "span " << span;
     // What an indenter measures includes the wall's local flattening: softer than the beam.
     EXPECT_LT(r.slope_load_N_per_m, r.slope_beam_N_per_m);
@@ -93,9 +90,7 @@ TEST(TubeBending, TransverseIsotropyShowsTimoshenkoShearCompliance) {
   TubeCase stiff = soft;
   stiff.material.G_LT_Pa *= 10.0;
   const double L1 = 71e-3, L2 = 100e-3;
-  auto added = [&](double L) {
-    return compliance_beam(with_span(soft, L)) - compliance_beam(with_span(stiff, L));
-  };
+  auto added = [&](double L) { return compliance_beam(with_span(soft, L)) - compliance_beam(with_span(stiff, L)); };
   auto added_t = [&](double L) {
     return beam::timoshenko_compliance(L, section(soft), beam_material(soft)) -
            beam::timoshenko_compliance(L, section(stiff), beam_material(stiff));
@@ -103,12 +98,32 @@ TEST(TubeBending, TransverseIsotropyShowsTimoshenkoShearCompliance) {
   const double a1 = added(L1), a2 = added(L2);
   const double per_length_fe = (a2 - a1) / (L2 - L1);
   const double per_length_t = (added_t(L2) - added_t(L1)) / (L2 - L1);
-  std::cout << "added shear compliance at " << L1 * 1e3 << " mm: FE " << a1 << " m/N, Timoshenko "
-            << added_t(L1) << " m/N; per unit span: FE " << per_length_fe << ", Timoshenko "
-            << per_length_t << " 1/(N)\n";
+  std::cout << "added shear compliance at " << L1 * 1e3 << " mm: FE " << a1 << " m/N, Timoshenko " << added_t(L1)
+            << " m/N; per unit span: FE " << per_length_fe << ", Timoshenko " << per_length_t << " 1/(N)\n";
   EXPECT_NEAR(per_length_fe / per_length_t, 1.0, 0.02);
   // At the paper's span the local terms still leave it within a few percent.
   EXPECT_NEAR(a1 / added_t(L1), 1.0, 0.05);
+}
+
+TEST(TubeAssembly, ScalarBlocksGiveStep8sStiffness) {
+  // The element stiffness summed by scalar gradient blocks (the default) against step-8's loop
+  // over the vector shape functions' strains, on a transversely isotropic tube (every
+  // C_{c k c' l} pairing distinct; E_T != E_L, nu_TT != nu_LT), at Q2 on a coarse mesh.
+  TubeCase c = load_tube_case(verification("fe_transverse.toml"));
+  c.material.E_T_Pa = 0.5 * c.material.E_L_Pa;
+  c.material.nu_TT = 0.3;
+  c.fem.degree = 2;
+  c.fem.cells_around = 8;
+  c.fem.axial_cell_m = 5e-3;
+  c.fem.assembly = AssemblyKind::vector_shapes;
+  const TubeResult step8 = run_tube_bending(c);
+  c.fem.assembly = AssemblyKind::scalar_blocks;
+  const TubeResult blocks = run_tube_bending(c);
+  std::cout << "slopes (N/m): step-8 " << step8.slope_beam_N_per_m << " / " << step8.slope_load_N_per_m
+            << ", scalar blocks " << blocks.slope_beam_N_per_m << " / " << blocks.slope_load_N_per_m << "\n";
+  // Rounding of the element sums, amplified by the thin wall's conditioning (~1e-10 observed).
+  EXPECT_NEAR(blocks.slope_beam_N_per_m / step8.slope_beam_N_per_m, 1.0, 1e-8);
+  EXPECT_NEAR(blocks.slope_load_N_per_m / step8.slope_load_N_per_m, 1.0, 1e-8);
 }
 
 TEST(TubeCaseFile, ErrorsNameFileLineAndKey) {
@@ -153,10 +168,9 @@ TEST(TubeBending, ContactWithTheIndenterKeepsTheBeamSlope) {
   TubeCase t = c;
   t.fem.load = LoadModel::traction;
   const TubeResult rc = run_tube_bending(c), rt = run_tube_bending(t);
-  std::cout << "contact: " << rc.active_set_iterations << " active-set iterations, F "
-            << rc.force_at_evaluation_N << " N at 0.3 mm, slope_beam " << rc.slope_beam_N_per_m
-            << " (traction " << rt.slope_beam_N_per_m << "), slope_load " << rc.slope_load_N_per_m
-            << " (traction " << rt.slope_load_N_per_m << ") N/m\n";
+  std::cout << "contact: " << rc.active_set_iterations << " active-set iterations, F " << rc.force_at_evaluation_N
+            << " N at 0.3 mm, slope_beam " << rc.slope_beam_N_per_m << " (traction " << rt.slope_beam_N_per_m
+            << "), slope_load " << rc.slope_load_N_per_m << " (traction " << rt.slope_load_N_per_m << ") N/m\n";
   EXPECT_GT(rc.active_set_iterations, 1u);
   EXPECT_NEAR(rc.slope_beam_N_per_m / rt.slope_beam_N_per_m, 1.0, 0.01);
   EXPECT_LT(rc.slope_load_N_per_m, rc.slope_beam_N_per_m);
