@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "cases/src/bending.h"
@@ -39,26 +40,24 @@ struct Member {
 };
 
 /// Table, plot and Richardson summary of a sequence; `case_index` is the case's own setting.
-Study sequence_study(std::string name, std::string title, std::string description,
-                     std::string parameter_column, std::string cost_column, bool log_x,
-                     const std::vector<Member>& m, std::size_t case_index, const std::string& value_label) {
+Study sequence_study(std::string name, std::string title, std::string description, std::string parameter_column,
+                     std::string cost_column, bool log_x, const std::vector<Member>& m, std::size_t case_index,
+                     const std::string& value_label) {
   Study s;
   s.name = std::move(name);
   s.title = std::move(title);
   s.description = std::move(description);
-  s.columns = {parameter_column, "h_rel", "E_eq6_" + value_label + "_GPa", "E_eq6_indenter_GPa",
-               cost_column, "wall_s"};
+  s.columns = {parameter_column, "h_rel", "E_eq6_" + value_label + "_GPa", "E_eq6_indenter_GPa", cost_column, "wall_s"};
   for (const Member& x : m)
-    s.rows.push_back({x.parameter, x.h / m.front().h, 1e-9 * x.E_centreline_Pa, 1e-9 * x.E_indenter_Pa,
-                      x.cost, x.wall_s});
+    s.rows.push_back(
+        {x.parameter, x.h / m.front().h, 1e-9 * x.E_centreline_Pa, 1e-9 * x.E_indenter_Pa, x.cost, x.wall_s});
   s.x_column = 0;
   s.y_columns = {2, 3};
   s.log_x = log_x;
   s.x_label = parameter_column;
   s.y_label = "Eq. 6 modulus (GPa)";
-  for (const auto& [label, pick] :
-       std::vector<std::pair<std::string, double Member::*>>{{value_label, &Member::E_centreline_Pa},
-                                                           {"indenter", &Member::E_indenter_Pa}}) {
+  for (const auto& [label, pick] : std::vector<std::pair<std::string, double Member::*>>{
+           {value_label, &Member::E_centreline_Pa}, {"indenter", &Member::E_indenter_Pa}}) {
     std::vector<ConvergencePoint> pts;
     for (const Member& x : m) pts.push_back({x.h, x.*pick, 0, x.wall_s});
     const RichardsonEstimate e = richardson_three_grids(pts);
@@ -120,7 +119,7 @@ RunEstimate estimate_convergence_studies(const dem::DemBendingCase& dc, const fe
   for (double f : time_factors) {
     if (choice.dem_time_step)
       total += dem::estimate_dem_run(dem::with_time_step_scale(dem::with_method(dc, "explicit"), f));
-    if (choice.dem_loading_rate)
+    if (choice.dem_loading_rate && !(f == 1.0 && choice.dem_time_step))  // the case's own run: shared
       total += dem::estimate_dem_run(dem::with_speed_scale(dem::with_method(dc, "explicit"), f));
   }
   if (choice.fem_h || choice.fem_p) {
@@ -175,12 +174,16 @@ Study spheres_per_ring_study(const dem::DemBendingCase& dc, const BondRemap& rem
 /// Time step and loading speed: the case's setting, a half and a quarter of it; the setting is h.
 /// Both are settings of the explicit route: these studies always run it, whatever route the case's
 /// other DEM runs take.
+/// `base`: the case's own explicit run (factor 1 of either study: the same run, x 1.0 is exact),
+/// made by the first study that needs it and reused by the other.
 template <class Variant>
 std::vector<Member> explicit_members(const dem::DemBendingCase& dc, Variant variant, const char* what,
-                                     double dem::DemBendingResult::*setting, double unit, bool progress) {
+                                     double dem::DemBendingResult::*setting, double unit, bool progress,
+                                     std::optional<dem::DemBendingResult>& base) {
   std::vector<Member> m;
   for (double f : time_factors) {
-    const auto r = run_dem(variant(dem::with_method(dc, "explicit"), f), what, f, progress);
+    if (f == 1.0 && !base) base = run_dem(variant(dem::with_method(dc, "explicit"), f), what, f, progress);
+    const auto r = f == 1.0 ? *base : run_dem(variant(dem::with_method(dc, "explicit"), f), what, f, progress);
     m.push_back(dem_member(unit * (r.*setting), r.*setting, r));
   }
   return m;
@@ -214,29 +217,30 @@ std::vector<Study> run_convergence_studies(const dem::DemBendingCase& dc, const 
                                            const ConvergenceChoice& choice, const BondRemap& remap,
                                            const Table& compare, bool progress) {
   std::vector<Study> out;
+  std::optional<dem::DemBendingResult> explicit_base;
   if (choice.dem_unit_height) out.push_back(unit_height_study(dc, remap, compare, progress));
   if (choice.dem_spheres_per_ring) out.push_back(spheres_per_ring_study(dc, remap, progress));
   if (choice.dem_time_step)
-    out.push_back(sequence_study(
-        "convergence_dem_time_step", "DEM time step (explicit route)",
-        dem_what + "The case's time step, a half and a quarter of it.", "dt_ns", "steps", true,
-        explicit_members(dc, dem::with_time_step_scale, "time step x", &dem::DemBendingResult::dt_s, 1e9, progress), 0,
-        "centreline"));
-  if (choice.dem_loading_rate)
-    out.push_back(sequence_study("convergence_dem_loading_rate", "DEM loading rate (explicit route)",
-                                 dem_what + "The case's loading speed, a half and a quarter of it: "
-                                            "the quasi-static limit is the extrapolated value.",
-                                 "speed_mm_per_s", "steps", true,
-                                 explicit_members(dc, dem::with_speed_scale, "loading speed x",
-                                                  &dem::DemBendingResult::loading_speed_m_per_s, 1e3, progress),
+    out.push_back(sequence_study("convergence_dem_time_step", "DEM time step (explicit route)",
+                                 dem_what + "The case's time step, a half and a quarter of it.", "dt_ns", "steps", true,
+                                 explicit_members(dc, dem::with_time_step_scale, "time step x",
+                                                  &dem::DemBendingResult::dt_s, 1e9, progress, explicit_base),
                                  0, "centreline"));
+  if (choice.dem_loading_rate)
+    out.push_back(
+        sequence_study("convergence_dem_loading_rate", "DEM loading rate (explicit route)",
+                       dem_what + "The case's loading speed, a half and a quarter of it: "
+                                  "the quasi-static limit is the extrapolated value.",
+                       "speed_mm_per_s", "steps", true,
+                       explicit_members(dc, dem::with_speed_scale, "loading speed x",
+                                        &dem::DemBendingResult::loading_speed_m_per_s, 1e3, progress, explicit_base),
+                       0, "centreline"));
   if (choice.fem_h) out.push_back(fem_sequence_study(tc, true, progress));
   if (choice.fem_p) out.push_back(fem_sequence_study(tc, false, progress));
   return out;
 }
 
-std::vector<Quantity> convergence_quantities(const std::vector<Study>& studies, double fem_E_GPa,
-                                             const Gates& gates) {
+std::vector<Quantity> convergence_quantities(const std::vector<Study>& studies, double fem_E_GPa, const Gates& gates) {
   auto find = [&](const std::string& name) -> const Study* {
     for (const Study& s : studies)
       if (s.name == name) return &s;
