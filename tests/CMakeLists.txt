@@ -5,9 +5,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# straw_add_test(NAME SOURCES a.cpp b.cpp LIBS lib... LABELS quick|slow|agreement)
+# straw_add_test(NAME SOURCES a.cpp b.cpp LIBS lib... LABELS quick|slow|agreement [COST c])
+# COST: ctest's start order at -j on a fresh tree (largest first; later runs use measured times),
+# for executables holding a test of tens of seconds, so that the rest packs beside it.
 function(straw_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
   # The sanitised build runs `ctest -L quick` only (.ci/run): executables without a quick test are
   # not built there.
   if(STRAW_SANITIZE AND NOT "quick" IN_LIST T_LABELS)
@@ -22,7 +27,7 @@ function(straw_add_test name)
   endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS "${T_LABELS}"
+    PROPERTIES LABELS "${T_LABELS}" COST ${T_COST}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

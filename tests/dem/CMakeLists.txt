@@ -10,7 +10,7 @@ straw_add_test(test_dem_paper
   LIBS straw_dem LABELS slow)
 straw_add_test(test_dem_solvers
   SOURCES test_solvers.cpp test_exact_rig.cpp
-  LIBS straw_dem LABELS slow)
+  LIBS straw_dem LABELS slow COST 100)
 # ParaView output parsed by libxml2 (a strict parser; Debian libxml2-dev, in .ci/setup).
 find_package(LibXml2 REQUIRED)
 straw_add_test(test_dem_paraview
