@@ -73,7 +73,7 @@ TEST(GuardRails, ForceStartsTheRefusedRun) {
   Scratch s;
   const std::string c =
       s.edited("cases/verification/dem_axis_topology.toml", "s/^dt_safety = 0.5 .*/time_step_s = 1e-12/", "long.toml");
-  const Output o = run("timeout 8 " + std::string(STRAW_BINARY) + " dem " + c + " --method explicit --force --out " +
+  const Output o = run("timeout 3 " + std::string(STRAW_BINARY) + " dem " + c + " --method explicit --force --out " +
                        (s.dir / "out").string());
   EXPECT_FALSE(has(o, "refused")) << o.text;
   EXPECT_TRUE(has(o, "== DEM loading (explicit)")) << o.text;
