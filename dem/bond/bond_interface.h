@@ -64,8 +64,8 @@ inline double tau_upper_bound(const BondInterface& f, const Vec6& u) { return f.
 
 /// The loads one explicit step of an aggregated interface puts on its two bodies (world).
 struct InterfaceStepLoads {
-  Vec3 force_b = Vec3::Zero();  // on body b (body a takes -force_b)
-  Vec3 torque_b = Vec3::Zero(), torque_a = Vec3::Zero();
+  Vec3 force_b = Vec3::Zero();  // on body b; body a takes -force_b
+  Vec3 torque_b = Vec3::Zero(), torque_a = Vec3::Zero();  // body b takes torque_b, body a -torque_a
   bool may_break = false;  // some bond may reach a strength at the new u: nothing to add
 };
 
