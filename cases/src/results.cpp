@@ -107,14 +107,14 @@ std::string trim_blanks(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-namespace {
-
 std::string trim_space(const std::string& s) {
   std::size_t a = 0, b = s.size();
   while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
   while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
   return s.substr(a, b - a);
 }
+
+namespace {
 
 std::string unquote_field(const std::string& s) {
   std::string t = trim_space(s);

@@ -37,6 +37,8 @@ enum class CsvDialect { written, hand_written, tester_export };
 std::vector<std::string> split_csv_line(const std::string& line, CsvDialect dialect, char separator = ',');
 /// `s` without leading and trailing blanks (spaces, tabs, carriage returns).
 std::string trim_blanks(const std::string& s);
+/// `s` without leading and trailing white space (std::isspace: also newlines, vertical tabs, form feeds).
+std::string trim_space(const std::string& s);
 
 /// Create a folder and its parents; throws with the path on failure.
 void make_directories(const std::string& path);

@@ -46,13 +46,6 @@ std::vector<Line> split_lines(const std::string& text) {
   return out;
 }
 
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
-}
-
 // Cells of a tester export (quoted numbers, ',' ';' or tab separated): the shared CSV splitter.
 std::vector<std::string> split_cells(const std::string& line, char sep) {
   return split_csv_line(line, CsvDialect::tester_export, sep);
@@ -73,7 +66,7 @@ std::string fold(const std::string& s) {
       o += static_cast<char>(std::tolower(c));
     }
   }
-  return trim(o);
+  return trim_space(o);
 }
 
 enum class Quantity { time, displacement, force, other };
@@ -120,12 +113,12 @@ std::optional<double> unit_scale(Quantity q, const std::string& folded_unit) {
 
 // "Standardkraft [N]", "Load (N)", "force_N" -> (name, unit); unit empty when absent.
 std::pair<std::string, std::string> name_and_unit(const std::string& cell, bool underscore_unit) {
-  const std::string c = trim(cell);
+  const std::string c = trim_space(cell);
   for (auto [open, close] : {std::pair{'[', ']'}, std::pair{'(', ')'}}) {
     const auto a = c.find(open);
     const auto b = c.rfind(close);
     if (a != std::string::npos && b != std::string::npos && b > a)
-      return {trim(c.substr(0, a)), trim(c.substr(a + 1, b - a - 1))};
+      return {trim_space(c.substr(0, a)), trim_space(c.substr(a + 1, b - a - 1))};
   }
   if (underscore_unit) {
     const auto u = c.rfind('_');
@@ -135,10 +128,10 @@ std::pair<std::string, std::string> name_and_unit(const std::string& cell, bool 
 }
 
 std::string strip_brackets(const std::string& s) {
-  std::string t = trim(s);
+  std::string t = trim_space(s);
   if (t.size() >= 2 && ((t.front() == '(' && t.back() == ')') || (t.front() == '[' && t.back() == ']')))
     t = t.substr(1, t.size() - 2);
-  return trim(t);
+  return trim_space(t);
 }
 
 struct Column {
@@ -196,7 +189,7 @@ Layout make_layout(const std::string& file, const Line& names_line, const Line* 
 
 bool parse_number(std::string s, bool decimal_comma, double& v) {
   if (decimal_comma) std::replace(s.begin(), s.end(), ',', '.');
-  s = trim(s);
+  s = trim_space(s);
   if (s.empty()) return false;
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
@@ -213,7 +206,7 @@ void read_rows(const std::string& file, const std::vector<Line>& lines, const La
                const ReadOptions& opt, Recording& r) {
   for (std::size_t li = lay.data_begin; li < lines.size(); ++li) {
     const Line& line = lines[li];
-    if (trim(line.text).empty()) continue;  // blank lines carry no data
+    if (trim_space(line.text).empty()) continue;  // blank lines carry no data
     auto fail = [&](const std::string& field, const std::string& why) {
       if (!opt.skip_bad_rows) throw InputError(file, line.number, field, why);
       r.skipped.push_back({line.number, (field.empty() ? "" : field + ": ") + why});
@@ -254,7 +247,7 @@ void read_rows(const std::string& file, const std::vector<Line>& lines, const La
   if (r.size() < 3) {
     int last = 0;  // the end of the file: where the data ran out
     for (const Line& l : lines)
-      if (!trim(l.text).empty()) last = l.number;
+      if (!trim_space(l.text).empty()) last = l.number;
     throw InputError(file, last, "", "fewer than 3 usable data rows (" + std::to_string(r.size()) +
                                          " read, " + std::to_string(r.skipped.size()) + " skipped)");
   }
@@ -285,7 +278,7 @@ Recording parse_bluehill(const std::string& file, const std::vector<Line>& lines
   if (names == lines.size()) {
     int last = 0;
     for (const Line& l : lines)
-      if (!trim(l.text).empty()) last = l.number;
+      if (!trim_space(l.text).empty()) last = l.number;
     throw InputError(file, last, "column row",
                      "Bluehill export without a 'Time,Extension,Load' column row (the file ends in "
                      "the header block: truncated export?)");
@@ -311,7 +304,7 @@ Recording parse_semicolon(const std::string& file, const std::vector<Line>& line
   r.file = file;
   r.format = Format::semicolon;
   std::size_t first = 0;
-  while (first < lines.size() && trim(lines[first].text).empty()) ++first;
+  while (first < lines.size() && trim_space(lines[first].text).empty()) ++first;
   // testXpert may put a title block first: the names row is the first with 3 known columns.
   const std::size_t names = find_names_row(lines, first, ';');
   if (names == lines.size())
@@ -333,7 +326,7 @@ Recording parse_plain(const std::string& file, const std::vector<Line>& lines,
   r.file = file;
   r.format = Format::plain;
   std::size_t h = 0;
-  while (h < lines.size() && trim(lines[h].text).empty()) ++h;
+  while (h < lines.size() && trim_space(lines[h].text).empty()) ++h;
   if (h == lines.size()) throw InputError(file, 0, "", "empty file");
   const auto cells = split_cells(lines[h].text, ',');
   const std::vector<std::string> expected{"time_s", "displacement_mm", "force_N"};
@@ -366,7 +359,7 @@ Recording parse_recording(const std::string& text, const std::string& name,
                           const ReadOptions& options) {
   const auto lines = split_lines(text);
   std::size_t first = 0;
-  while (first < lines.size() && trim(lines[first].text).empty()) ++first;
+  while (first < lines.size() && trim_space(lines[first].text).empty()) ++first;
   if (first == lines.size()) throw InputError(name, 0, "", "empty file");
   const std::string& head = lines[first].text;
   const bool bluehill_header = head.find(" : ") != std::string::npos;

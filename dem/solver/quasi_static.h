@@ -147,12 +147,10 @@ class QuasiStaticSolver {
   std::shared_ptr<Tangent> tangent_;
   long total_iterations_ = 0;
   double load_scale_ = 0;
-  double rounding_floor_ = 0;
-  double last_contraction_ = 1;
-  double ptc_ = 0;             // 1 / dtau^2 of the pseudo-transient continuation (0: Newton)
-  double stiffest_rate_ =
-      0;  // max K_ii / M_ii (1/s^2), the scale of ptc_  // residual ratio of the last chord iteration (refactorise
-          // above 0.01)  // N: below this the residual is the rounding of the coordinates
+  double rounding_floor_ = 0;    // N: below this the residual is the rounding of the coordinates
+  double last_contraction_ = 1;  // residual ratio of the last chord iteration (refactorise above 0.01)
+  double ptc_ = 0;               // 1 / dtau^2 of the pseudo-transient continuation (0: Newton)
+  double stiffest_rate_ = 0;     // max K_ii / M_ii (1/s^2), the scale of ptc_
   double committed_stress_ratio_ = 0;
   double held_load_max_ = 0, held_load_ = 0;
   /// The held motions at the current state, as unit vectors in the scaled unknowns (translations,
