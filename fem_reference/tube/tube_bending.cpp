@@ -139,13 +139,14 @@ class CellStiffness {
                 const SymmetricTensor<4, dim>& C, AssemblyKind kind)
       : fe_(fe),
         kind_(kind),
-        vector_values_(mapping, fe, quad, update_gradients | update_JxW_values),
-        scalar_values_(mapping, fe.base_element(0), quad, update_gradients | update_JxW_values),
+        // Only the kind's own values and scratch: the vector element's (step-8) or its scalar base's.
+        values_(mapping, kind == AssemblyKind::vector_shapes ? fe : fe.base_element(0), quad,
+                update_gradients | update_JxW_values),
         nb_(fe.base_element(0).n_dofs_per_cell()),
-        eps_(fe.n_dofs_per_cell()),
-        sig_(fe.n_dofs_per_cell()),
-        grad_(3 * nb_),
-        G_(nb_ * 3 * 3 * nb_),
+        eps_(kind == AssemblyKind::vector_shapes ? fe.n_dofs_per_cell() : 0),
+        sig_(eps_.size()),
+        grad_(kind == AssemblyKind::scalar_blocks ? 3 * nb_ : 0),
+        G_(kind == AssemblyKind::scalar_blocks ? nb_ * 3 * 3 * nb_ : 0),
         C_full_(C) {
     for (unsigned a = 0; a < dim; ++a)
       for (unsigned b = 0; b < dim; ++b)
@@ -167,7 +168,7 @@ class CellStiffness {
  private:
   // step-8 with a general C: the strains of the vector shape functions at each quadrature point.
   void vector_shapes(const typename DoFHandler<dim>::active_cell_iterator& cell, FullMatrix<double>& Ke) {
-    FEValues<dim>& fv = vector_values_;
+    FEValues<dim>& fv = values_;
     fv.reinit(cell);
     const unsigned n = fe_.n_dofs_per_cell();
     const FEValuesExtractors::Vector u(0);
@@ -189,7 +190,7 @@ class CellStiffness {
   // with G_ab,kl = int d_k phi_a d_l phi_b: the quadrature loop sums only the scalar basis's
   // gradient products (contiguous axpys), C is applied once per cell.
   void scalar_blocks(const typename DoFHandler<dim>::active_cell_iterator& cell, FullMatrix<double>& Ke) {
-    FEValues<dim>& fv = scalar_values_;
+    FEValues<dim>& fv = values_;
     fv.reinit(typename Triangulation<dim>::cell_iterator(cell));
     std::fill(G_.begin(), G_.end(), 0.0);
     const unsigned m = 3 * nb_;
@@ -223,7 +224,7 @@ class CellStiffness {
 
   const FESystem<dim>& fe_;
   AssemblyKind kind_;
-  FEValues<dim> vector_values_, scalar_values_;
+  FEValues<dim> values_;  // of fe_ (vector_shapes) or of its scalar base (scalar_blocks)
   unsigned nb_;
   std::vector<SymmetricTensor<2, dim>> eps_, sig_;
   std::vector<double> grad_, G_;  // G_ row (a, k), column (b, l): row-major, 3 nb_ x 3 nb_
