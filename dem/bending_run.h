@@ -117,7 +117,7 @@ struct DemDiagnostics {
   long increments = 0;                // quasi-static: indenter increments
   long newton_iterations_total = 0;
   int newton_iterations_max = 0;      // in one increment
-  std::string stopped_early;          // quasi-static: why loading ended before the stop deflection
+  std::string stopped_early;          // why loading ended before the stop deflection (quasi-static loss of equilibrium, end_at_indenter_travel_mm)
   double held_load_max = 0;           // quasi-static: largest load on the held free motions (N; moments / radius)
   // Provenance for the result files (written by write_dem_run, not part of to_json()):
   std::string case_source;            // the case file

@@ -48,6 +48,7 @@ void run_case(const std::string& path, const std::string& out, bool rig_speed, d
               r.slope_indenter_N_per_m * 1e-3, r.E_eq6_indenter_Pa * 1e-9);
   std::printf("  bond-network beam prediction %.5g GPa; max KE / bond energy %.3g; results in %s\n",
               r.predicted_E_eq6_Pa * 1e-9, r.kinetic_energy_ratio, out.c_str());
+  if (!r.stopped_early.empty()) std::printf("  loading stopped early: %s\n", r.stopped_early.c_str());
 }
 
 /// CPU time of this thread: the machine is shared, wall time would measure the neighbours too.

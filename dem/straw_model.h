@@ -83,6 +83,9 @@ struct SolverSettings {
   std::optional<double> loading_periods;        // speed = stop deflection / (N T1): for parameter sweeps
   double stop_deflection_factor = 1.2;        // stop at this x the evaluation deflection
   double max_indenter_travel_m = 4e-3;        // safety stop (error if the deflection is not reached)
+  // Loading ends at this indenter travel even if the centreline has not reached the stop deflection:
+  // for indenter-based readings of a wall that flattens more than it bends (>= the evaluation deflection).
+  std::optional<double> end_at_indenter_travel_m;
   double record_every_m = 2e-6;               // indenter travel between recorded points
   int vtk_snapshots = 4;                      // when writing output
   double settle_time_s = 0.02;                // gravity only: settling before loading

@@ -110,7 +110,7 @@ void read_materials(const Table& m, StrawModel& model) {
 }
 
 /// [dem.solver]: the route (explicit or quasi-static) and its settings; every key has a default.
-void read_solver(const Table& s, SolverSettings& solver, StrawModel& model) {
+void read_solver(const Table& s, SolverSettings& solver, StrawModel& model, const Evaluation& evaluation) {
   solver.time_step_s = s.optional_number("time_step_s", positive);
   solver.dt_safety = s.number_or("dt_safety", solver.dt_safety, Bounds{0.0, 1.0, true, false});
   solver.local_damping = s.number_or("local_damping", solver.local_damping, fraction_open);
@@ -121,6 +121,14 @@ void read_solver(const Table& s, SolverSettings& solver, StrawModel& model) {
   solver.stop_deflection_factor =
       s.number_or("stop_deflection_factor", solver.stop_deflection_factor, Bounds{1.0, 100.0, false, false});
   solver.max_indenter_travel_m = 1e-3 * s.number_or("max_indenter_travel_mm", 4.0, positive);
+  if (auto v = s.optional_number("end_at_indenter_travel_mm", positive)) {
+    if (1e-3 * *v < evaluation.deflection_m)
+      s.fail("end_at_indenter_travel_mm", "below [evaluation] deflection_mm: the indenter-based reading needs the "
+                                          "indenter to travel at least the evaluation deflection");
+    if (1e-3 * *v > solver.max_indenter_travel_m)
+      s.fail("end_at_indenter_travel_mm", "above max_indenter_travel_mm, the safety stop");
+    solver.end_at_indenter_travel_m = 1e-3 * *v;
+  }
   solver.record_every_m = 1e-3 * s.number_or("record_every_mm", 0.002, positive);
   solver.vtk_snapshots = static_cast<int>(s.integer_or("vtk_snapshots", solver.vtk_snapshots, 0, 1000));
   solver.settle_time_s = s.number_or("settle_time_s", solver.settle_time_s, non_negative);
@@ -163,7 +171,7 @@ DemBendingCase read_dem_bending_case(const Table& root) {
   model.unit = read_unit(dem.table("unit"));
   c.bond = read_bond(dem.table("bond"), model);
   read_materials(dem.table("materials"), model);
-  if (auto s = dem.optional_table("solver")) read_solver(*s, solver, model);
+  if (auto s = dem.optional_table("solver")) read_solver(*s, solver, model, c.evaluation);
   dem.finish();
   c.model = std::move(model);
   c.solver = std::move(solver);

@@ -390,6 +390,19 @@ void ThreePointBending::check_cascade(const DemBendingResult& r, const Breakage&
   }
 }
 
+bool ThreePointBending::ends_at_travel(double indenter_displacement, double deflection, DemBendingResult& r) const {
+  const auto& end = case_.solver.end_at_indenter_travel_m;
+  if (!end || indenter_displacement < *end * (1 - 1e-9)) return false;
+  std::ostringstream o;
+  o << "ended at an indenter travel of " << *end * 1e3 << " mm ([dem.solver] end_at_indenter_travel_mm); the "
+    << "centreline reached " << deflection * 1e3 << " mm";
+  if (deflection < case_.evaluation.deflection_m)
+    o << ", short of the evaluation deflection " << case_.evaluation.deflection_m * 1e3
+      << " mm: E_eq6 (centreline) is read on that shorter range";
+  r.stopped_early = o.str();
+  return true;
+}
+
 void ThreePointBending::check_travel(double indenter_displacement, double deflection) const {
   const SolverSettings& so = case_.solver;
   if (indenter_displacement >= so.max_indenter_travel_m) {
@@ -437,6 +450,7 @@ void ThreePointBending::load_explicit(DemBendingResult& r, const RunOptions& opt
       if (!std::isfinite(defl)) check_blow_up(std::numeric_limits<double>::quiet_NaN());
       break;
     }
+    if (ends_at_travel(ind_disp, defl, r)) break;
     check_travel(ind_disp, defl);
     // Smooth start (a testing machine accelerates too): v ramps up over ramp_time (cosine).
     const double tl = s.time - t_start;
@@ -483,6 +497,7 @@ void ThreePointBending::load_quasi_static(DemBendingResult& r, const RunOptions&
   record(r, ind_disp / speed_, ind_disp, defl, force, 0);
   snapshot(defl);
   while (defl < d_stop) {
+    if (ends_at_travel(ind_disp, defl, r)) break;
     check_travel(ind_disp, defl);
     auto at_first_break = [&] {
       note_breakage_state_ = {raw_deflection() - baseline_, s.walls[indenter_].force.z()};
@@ -826,7 +841,7 @@ RunEstimate ThreePointBending::estimate(bool writes_output) const {
     const auto overlap = [&](double f) { return std::pow(0.75 * f / (E * std::sqrt(r)), 2.0 / 3.0); };
     travel = d_stop + overlap(0.5 * F) + overlap(0.25 * F);
   }
-  travel = std::min(travel, so.max_indenter_travel_m);
+  travel = std::min(travel, so.end_at_indenter_travel_m.value_or(so.max_indenter_travel_m));
   long summed = 0, on_own = 0;
   for (const auto& f : s.bond_interfaces())
     (f.per_bond ? on_own : summed) += f.per_bond ? static_cast<long>(f.bonds.size()) : 1;

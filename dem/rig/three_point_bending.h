@@ -71,6 +71,8 @@ class ThreePointBending {
               int iterations) const;
   void note_breakage(DemBendingResult& r, Breakage& b, double deflection, double force) const;
   void check_cascade(const DemBendingResult& r, const Breakage& b, double deflection, double force) const;
+  /// True (and r.stopped_early says why) once the indenter reached [dem.solver] end_at_indenter_travel_mm.
+  bool ends_at_travel(double indenter_displacement, double deflection, DemBendingResult& r) const;
   void check_travel(double indenter_displacement, double deflection) const;
   /// Eq. 6-7 on the recorded curve.
   void evaluate(DemBendingResult& r) const;

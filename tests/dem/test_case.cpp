@@ -109,6 +109,39 @@ TEST(DemCase, ErrorsNameFileLineAndKey) {
   }
 }
 
+TEST(DemCase, EndAtIndenterTravelMustCoverTheIndenterReading) {
+  {  // below the evaluation deflection (0.05 mm): the indenter-based reading would have no window
+    const std::string t = small_case("axis", "end_at_indenter_travel_mm = 0.04\n");
+    expect_input_error(t, "end_at_indenter_travel_mm", line_of(t, "end_at_indenter_travel_mm"));
+  }
+  {  // beyond the safety stop
+    const std::string t = small_case("axis", "max_indenter_travel_mm = 1\nend_at_indenter_travel_mm = 2\n");
+    expect_input_error(t, "end_at_indenter_travel_mm", line_of(t, "end_at_indenter_travel_mm"));
+  }
+  EXPECT_DOUBLE_EQ(*parse(small_case("axis", "end_at_indenter_travel_mm = 0.05\n")).solver.end_at_indenter_travel_m,
+                   0.05e-3);
+}
+
+// Ending the loading at an indenter travel keeps every recorded point up to it: the indenter-based
+// reading (its window ends at the evaluation deflection) is the full run's, bit for bit, and the
+// result says where and why the loading ended.  Both routes.
+TEST(DemRun, EndAtIndenterTravelKeepsTheIndenterReading) {
+  for (const char* method : {"quasi_static", "explicit"}) {
+    const DemBendingCase full = with_method(parse(small_case()), method);
+    const DemBendingResult a = run_dem_bending_test(full);
+    ASSERT_TRUE(a.stopped_early.empty()) << a.stopped_early;
+    DemBendingCase c = full;
+    c.solver.end_at_indenter_travel_m = c.evaluation.deflection_m;  // where the centreline is short of 0.05 mm
+    const DemBendingResult b = run_dem_bending_test(c);
+    EXPECT_NE(b.stopped_early.find("end_at_indenter_travel_mm"), std::string::npos) << method << ": " << b.stopped_early;
+    EXPECT_LT(b.force_N.size(), a.force_N.size()) << method;
+    EXPECT_NEAR(b.indenter_displacement_m.back(), c.evaluation.deflection_m, 1e-12) << method;
+    EXPECT_LT(b.centreline_deflection_m.back(), c.evaluation.deflection_m) << method;
+    for (std::size_t i = 0; i < b.force_N.size(); ++i) ASSERT_EQ(b.force_N[i], a.force_N[i]) << method << " point " << i;
+    EXPECT_EQ(b.E_eq6_indenter_Pa, a.E_eq6_indenter_Pa) << method;
+  }
+}
+
 TEST(DemRun, SameCaseTwiceIsBitwiseIdentical) {
   const DemBendingCase c = parse(small_case("axis"));
   const DemBendingResult a = run_dem_bending_test(c), b = run_dem_bending_test(c);
