@@ -51,13 +51,16 @@ ContactForce HertzMindlin::compute(double overlap, const Vec3& n, const Vec3& v_
   const double xi_new_len = xi.norm();
   if (xi_new_len > 0) xi *= xi_len / xi_new_len;
   xi += dt * vt;
-  Vec3 Ft = -St * xi - c56 * (-beta_) * std::sqrt(St * m_star) * vt;
-  // Coulomb limit: slide, keeping the spring at the limit.
+  const Vec3 Ft_damping = -c56 * (-beta_) * std::sqrt(St * m_star) * vt;
+  Vec3 Ft = -St * xi + Ft_damping;
+  // Coulomb limit: slide.  The spring keeps only the elastic part of the limited force, as LAMMPS's
+  // pair granular and gran/*/history do: storing the damping part too counted it again at the next
+  // step, which made the stick/slip path depend on dt (dem/README.md, fully bonded wall).
   const double Ft_max = mu_s_ * std::max(Fn, 0.0);
   const double Ft_len = Ft.norm();
   if (Ft_len > Ft_max) {
     Ft *= Ft_max / Ft_len;
-    xi = St > 0 ? Vec3(-Ft / St) : Vec3::Zero();
+    xi = St > 0 ? Vec3(-(Ft - Ft_damping) / St) : Vec3::Zero();
   }
   out.normal_force = Fn;
   out.normal_stiffness = Sn;

@@ -79,6 +79,27 @@ TEST(HertzMindlin, MindlinTangentialStiffness) {
   EXPECT_NEAR(std::abs(f.force.x()), 0.8 * f.normal_force, 1e-12);
 }
 
+// While a contact slides, its spring holds the elastic part of the limited force only; the damping
+// part is the velocity's and goes when the sliding stops (LAMMPS pair granular, gran/*/history:
+// history = -(F_limited + damping) / k_t).  Stored with the damping part, it would be counted
+// again at the next step: the force at rest would stay at the Coulomb limit.
+TEST(HertzMindlin, SlidingSpringHoldsOnlyTheElasticPart) {
+  HertzMindlin hm(straw_mat, steel, {0.2, 0.8, 0.0});  // e = 0.2: tangential damping on
+  const double R = 1e-3, d = 1e-4, dt = 1e-6, m = 1e-6, v = 1e-2;
+  Vec3 xi = Vec3::Zero();
+  ContactForce f;
+  for (int i = 0; i < 100000; ++i) f = hm.compute(d, Vec3::UnitZ(), Vec3(v, 0, 0), Vec3::Zero(), R, m, R, dt, xi);
+  const double limit = 0.8 * hm.normal_elastic_force(d, R);  // no normal motion: no normal damping
+  ASSERT_NEAR(std::abs(f.force.x()), limit, 1e-12 * limit);  // sliding
+  const double le = std::log(0.2), beta = le / std::sqrt(le * le + M_PI * M_PI);
+  const double damping = 2 * std::sqrt(5.0 / 6.0) * -beta * std::sqrt(hm.tangential_stiffness(d, R) * m) * v;
+  ASSERT_GT(damping, 1e-3 * limit);  // the test means something
+  EXPECT_NEAR(-hm.tangential_stiffness(d, R) * xi.x(), -(limit - damping), 1e-9 * limit);
+  // The sliding stops: the force is the spring's, the elastic part, below the limit.
+  f = hm.compute(d, Vec3::UnitZ(), Vec3::Zero(), Vec3::Zero(), R, m, R, dt, xi);
+  EXPECT_NEAR(f.force.x(), -(limit - damping), 1e-9 * limit);
+}
+
 TEST(HertzMindlin, RollingFrictionTorque) {
   HertzMindlin hm(straw_mat, steel, {1.0, 0.8, 0.01});
   Vec3 xi = Vec3::Zero();
