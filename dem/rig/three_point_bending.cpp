@@ -450,7 +450,13 @@ void ThreePointBending::load_explicit(DemBendingResult& r, const RunOptions& opt
       if (!std::isfinite(defl)) check_blow_up(std::numeric_limits<double>::quiet_NaN());
       break;
     }
-    if (ends_at_travel(ind_disp, defl, r)) break;
+    // (only once the grid point at the end travel is recorded: k x record_every_mm may round below it)
+    const bool end_recorded = !so.end_at_indenter_travel_m ||
+                              next_record * so.record_every_m > *so.end_at_indenter_travel_m * (1 + 1e-9);
+    if (end_recorded && ends_at_travel(ind_disp, defl, r)) {
+      check_blow_up(work);
+      break;
+    }
     check_travel(ind_disp, defl);
     // Smooth start (a testing machine accelerates too): v ramps up over ramp_time (cosine).
     const double tl = s.time - t_start;
@@ -560,7 +566,7 @@ void ThreePointBending::unload_quasi_static(DemBendingResult& r) {
     try {
       st = qs.move_wall(indenter_, Vec3(0, 0, increment));
     } catch (const LossOfEquilibrium& e) {
-      r.stopped_early = std::string("unloading: ") + e.what();
+      r.stopped_early += (r.stopped_early.empty() ? "" : "; ") + std::string("unloading: ") + e.what();
       break;
     }
     ++r.increments;
@@ -841,7 +847,7 @@ RunEstimate ThreePointBending::estimate(bool writes_output) const {
     const auto overlap = [&](double f) { return std::pow(0.75 * f / (E * std::sqrt(r)), 2.0 / 3.0); };
     travel = d_stop + overlap(0.5 * F) + overlap(0.25 * F);
   }
-  travel = std::min(travel, so.end_at_indenter_travel_m.value_or(so.max_indenter_travel_m));
+  travel = std::min({travel, so.max_indenter_travel_m, so.end_at_indenter_travel_m.value_or(so.max_indenter_travel_m)});
   long summed = 0, on_own = 0;
   for (const auto& f : s.bond_interfaces())
     (f.per_bond ? on_own : summed) += f.per_bond ? static_cast<long>(f.bonds.size()) : 1;
