@@ -81,7 +81,7 @@ TEST(HertzMindlin, MindlinTangentialStiffness) {
 
 // While a contact slides, its spring holds the elastic part of the limited force only; the damping
 // part is the velocity's and goes when the sliding stops (LAMMPS pair granular, gran/*/history:
-// history = -(F_limited + damping) / k_t).  Stored with the damping part, it would be counted
+// xi = -(F_limited - F_damping) / k_t).  Stored with the damping part, it would be counted
 // again at the next step: the force at rest would stay at the Coulomb limit.
 TEST(HertzMindlin, SlidingSpringHoldsOnlyTheElasticPart) {
   HertzMindlin hm(straw_mat, steel, {0.2, 0.8, 0.0});  // e = 0.2: tangential damping on
