@@ -6,6 +6,7 @@
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_multilarge_nlinear.h>
 #include <numbers>
 
 #include "cases/src/bending.h"
@@ -73,6 +74,18 @@ std::vector<double> baseline_start(const SeriesModel& model) {
 
 namespace {
 
+// The Jacobian by columns, each nonzero only on the tests its parameter changes: a specimen's
+// modulus its specimen's tests, a zero offset its own test, a mechanism parameter every test.
+// Stored so, J^T J costs n (2 + m)^2 / 2 products for m mechanism parameters instead of GSL's
+// dense n p^2 / 2 over all p = specimens + tests + m columns.
+struct ColumnJacobian {
+  std::vector<std::vector<std::size_t>> tests;           // per column: the tests it changes
+  std::vector<std::vector<std::vector<double>>> values;  // per column, per listed test: d r / d theta
+  std::vector<std::vector<int>> slot;                    // per column, per test: index in tests, or -1
+  std::vector<double> theta;                             // where it was evaluated
+  bool valid = false;
+};
+
 struct Problem {
   const SeriesModel* model;
   std::vector<std::size_t> row0;  // first residual row of each test
@@ -80,6 +93,7 @@ struct Problem {
   // Cache of the last prediction (GSL asks for f and then J at the same point).
   std::vector<double> cached_theta;
   std::vector<std::vector<double>> cached;
+  ColumnJacobian jacobian;
 };
 
 std::vector<double> to_vec(const gsl_vector* x) {
@@ -113,21 +127,23 @@ int residual_f(const gsl_vector* x, void* data, gsl_vector* f) {
 // Forward-difference Jacobian that uses the structure of the problem: a specimen's modulus and a
 // test's zero offset only change that specimen's tests, so only those are re-simulated (GSL's own
 // finite differences would re-simulate the whole series for every parameter).
-int residual_df(const gsl_vector* x, void* data, gsl_matrix* J) {
-  Problem& p = *static_cast<Problem*>(data);
-  const auto th = to_vec(x);
+int evaluate_jacobian(Problem& p, const std::vector<double>& th) {
+  ColumnJacobian& J = p.jacobian;
+  J.valid = false;
   const auto base = predict_cached(p, th);
   const Series& s = p.model->series();
-  gsl_matrix_set_zero(J);
-  std::vector<std::vector<double>> pert(s.tests.size());
-  for (std::size_t k = 0; k < th.size(); ++k) {
+  const std::size_t np = th.size(), nt = s.tests.size(), ns = s.specimens.size();
+  J.tests.assign(np, {});
+  J.values.assign(np, {});
+  J.slot.assign(np, std::vector<int>(nt, -1));
+  std::vector<std::vector<double>> pert(nt);
+  for (std::size_t k = 0; k < np; ++k) {
     auto t2 = th;
     const double h = 1e-6 * std::max(1.0, std::abs(th[k]));
     t2[k] += h;
     const std::size_t sp = p.model->specimen_of_param(k);
-    const std::size_t ns = s.specimens.size();
-    std::vector<std::size_t> tests;
-    if (k >= ns && k < ns + s.tests.size() && !p.model->history_across_tests()) {
+    std::vector<std::size_t>& tests = J.tests[k];
+    if (k >= ns && k < ns + nt && !p.model->history_across_tests()) {
       // A zero offset only changes its own test when no state passes between tests.
       const std::size_t j = k - ns;
       State st;
@@ -135,16 +151,63 @@ int residual_df(const gsl_vector* x, void* data, gsl_matrix* J) {
       tests = {j};
     } else if (sp == static_cast<std::size_t>(-1)) {
       pert = p.model->predict(t2);
-      for (std::size_t j = 0; j < s.tests.size(); ++j) tests.push_back(j);
+      for (std::size_t j = 0; j < nt; ++j) tests.push_back(j);
     } else {
       p.model->predict_specimen(t2, sp, pert);
       tests = s.tests_of_specimen[sp];
     }
-    for (std::size_t j : tests)
-      for (std::size_t i = 0; i < s.tests[j].analysed; ++i) {
-        const double d = (pert[j][i] - base[j][i]) / h;
-        if (!std::isfinite(d)) return GSL_EDOM;
-        gsl_matrix_set(J, p.row0[j] + i, k, d);
+    for (std::size_t a = 0; a < tests.size(); ++a) {
+      const std::size_t j = tests[a];
+      J.slot[k][j] = static_cast<int>(a);
+      std::vector<double> d(s.tests[j].analysed);
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        d[i] = (pert[j][i] - base[j][i]) / h;
+        if (!std::isfinite(d[i])) return GSL_EDOM;
+      }
+      J.values[k].push_back(std::move(d));
+    }
+  }
+  J.theta = th;
+  J.valid = true;
+  return GSL_SUCCESS;
+}
+
+double dot(const std::vector<double>& a, const double* b) {
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()))
+      .dot(Eigen::Map<const Eigen::VectorXd>(b, static_cast<Eigen::Index>(a.size())));
+}
+
+// gsl_multilarge_nlinear's Jacobian callback: v = J^T u (or J u) and, when asked, J^T J, from the
+// columns above (evaluated anew whenever J^T J is asked for: GSL asks at each accepted point).
+int residual_df(CBLAS_TRANSPOSE_t trans, const gsl_vector* x, const gsl_vector* u, void* data,
+                gsl_vector* v, gsl_matrix* JTJ) {
+  Problem& p = *static_cast<Problem*>(data);
+  ColumnJacobian& J = p.jacobian;
+  const auto th = to_vec(x);
+  if (JTJ || !J.valid || th != J.theta)
+    if (const int status = evaluate_jacobian(p, th); status != GSL_SUCCESS) return status;
+  const std::size_t np = th.size();
+  if (JTJ)
+    for (std::size_t k = 0; k < np; ++k)
+      for (std::size_t l = 0; l <= k; ++l) {
+        double sum = 0;
+        for (std::size_t a = 0; a < J.tests[k].size(); ++a)
+          if (const int b = J.slot[l][J.tests[k][a]]; b >= 0) sum += dot(J.values[k][a], J.values[l][b].data());
+        gsl_matrix_set(JTJ, k, l, sum);
+        gsl_matrix_set(JTJ, l, k, sum);
+      }
+  if (v && u) {
+    gsl_vector_set_zero(v);
+    for (std::size_t k = 0; k < np; ++k)
+      for (std::size_t a = 0; a < J.tests[k].size(); ++a) {
+        const std::size_t r0 = p.row0[J.tests[k][a]];
+        const auto& d = J.values[k][a];
+        if (trans == CblasTrans) {
+          *gsl_vector_ptr(v, k) += dot(d, gsl_vector_const_ptr(u, r0));
+        } else {
+          const double uk = gsl_vector_get(u, k);
+          for (std::size_t i = 0; i < d.size(); ++i) *gsl_vector_ptr(v, r0 + i) += d[i] * uk;
+        }
       }
   }
   return GSL_SUCCESS;
@@ -180,22 +243,22 @@ std::vector<std::size_t> bounded_parameters(const SeriesModel& model) {
   return bounded;
 }
 
-// The iterations of gsl_multifit_nlinear_driver (multifit_nlinear/driver.c), with a bound check: a
+// The iterations of gsl_multilarge_nlinear_driver (multilarge_nlinear/driver.c), with a bound check: a
 // fit that drives a bounded parameter far onto its bound (logistic fraction below 1e-4 of the
 // range) is stopped there, since such a fit is not named anyway (diagnose.cpp); this saves the many
 // iterations of an LM step chasing a saturated logistic.  Returns the GSL status (success when
 // stopped on a bound, `stopped_on_bound` then set).
-int iterate_to_convergence(gsl_multifit_nlinear_workspace* w, const std::vector<std::size_t>& bounded,
+int iterate_to_convergence(gsl_multilarge_nlinear_workspace* w, const std::vector<std::size_t>& bounded,
                            const FitOptions& options, bool& stopped_on_bound) {
   stopped_on_bound = false;
   int status = GSL_SUCCESS, info = 0;
   std::size_t iter = 0;
   do {
-    status = gsl_multifit_nlinear_iterate(w);
+    status = gsl_multilarge_nlinear_iterate(w);
     if (status == GSL_ENOPROG && iter == 0) return GSL_EMAXITER;
     ++iter;
-    status = gsl_multifit_nlinear_test(1e-7, 1e-8, 1e-10, &info, w);
-    const gsl_vector* xc = gsl_multifit_nlinear_position(w);
+    status = gsl_multilarge_nlinear_test(1e-7, 1e-8, 1e-10, &info, w);
+    const gsl_vector* xc = gsl_multilarge_nlinear_position(w);
     if (status == GSL_CONTINUE && options.stop_on_bound && iter >= 3)
       for (std::size_t k : bounded)
         if (std::abs(gsl_vector_get(xc, k)) > 9.2) stopped_on_bound = true;
@@ -208,9 +271,18 @@ int iterate_to_convergence(gsl_multifit_nlinear_workspace* w, const std::vector<
 }
 
 // Covariance: (J^T J)^-1 s^2, inflated by the AR(1) factor (1+rho)/(1-rho) (median over tests):
-// the curves are densely sampled, so neighbouring residuals are not independent.
-void fill_covariance(gsl_multifit_nlinear_workspace* w, std::size_t np, FitResult& r) {
-  gsl_matrix* J = gsl_multifit_nlinear_jac(w);
+// the curves are densely sampled, so neighbouring residuals are not independent.  (J^T J)^-1 from
+// the QR of the dense J at the last accepted point (GSL's multifit covariance: columns with
+// |R_kk| <= 1e-10 |R_11| dropped), once per fit.
+void fill_covariance(const Problem& p, std::size_t np, FitResult& r) {
+  const ColumnJacobian& Jc = p.jacobian;
+  if (!Jc.valid) return;
+  gsl_matrix* J = gsl_matrix_calloc(p.rows, np);
+  for (std::size_t k = 0; k < np; ++k)
+    for (std::size_t a = 0; a < Jc.tests[k].size(); ++a) {
+      const std::size_t r0 = p.row0[Jc.tests[k][a]];
+      for (std::size_t i = 0; i < Jc.values[k][a].size(); ++i) gsl_matrix_set(J, r0 + i, k, Jc.values[k][a][i]);
+    }
   gsl_matrix* cov = gsl_matrix_alloc(np, np);
   if (gsl_multifit_nlinear_covar(J, 1e-10, cov) == GSL_SUCCESS) {
     std::vector<double> infl;
@@ -225,6 +297,7 @@ void fill_covariance(gsl_multifit_nlinear_workspace* w, std::size_t np, FitResul
             gsl_matrix_get(cov, a, b) * s2;
   }
   gsl_matrix_free(cov);
+  gsl_matrix_free(J);
 }
 
 }  // namespace
@@ -240,18 +313,20 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   }
   const std::size_t np = model.size();
 
-  gsl_multifit_nlinear_fdf fdf;
+  gsl_multilarge_nlinear_fdf fdf;
   fdf.f = residual_f;
   fdf.df = residual_df;
   fdf.fvv = nullptr;
   fdf.n = prob.rows;
   fdf.p = np;
   fdf.params = &prob;
-  gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
-  par.trs = gsl_multifit_nlinear_trs_lm;
-  par.solver = gsl_multifit_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
-  gsl_multifit_nlinear_workspace* w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, prob.rows, np);
+  // GSL's large-problem interface is its dense one's Levenberg-Marquardt (the same trust region,
+  // scaling, Nielsen damping and tests) with J^T J from the caller, here from the sparse columns.
+  gsl_multilarge_nlinear_parameters par = gsl_multilarge_nlinear_default_parameters();
+  par.trs = gsl_multilarge_nlinear_trs_lm;
+  par.solver = gsl_multilarge_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
+  gsl_multilarge_nlinear_workspace* w =
+      gsl_multilarge_nlinear_alloc(gsl_multilarge_nlinear_trust, &par, prob.rows, np);
   gsl_vector* x0 = gsl_vector_alloc(np);
   for (std::size_t k = 0; k < np; ++k) gsl_vector_set(x0, k, start[k]);
 
@@ -261,14 +336,14 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   std::call_once(once, [] { gsl_set_error_handler_off(); });
   FitResult r;
   r.mechanisms = model.mechanisms();
-  int status = gsl_multifit_nlinear_init(x0, &fdf, w);
+  int status = gsl_multilarge_nlinear_init(x0, &fdf, w);
   bool stopped_on_bound = false;
   if (status == GSL_SUCCESS) status = iterate_to_convergence(w, bounded_parameters(model), options, stopped_on_bound);
-  r.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
+  r.iterations = static_cast<int>(gsl_multilarge_nlinear_niter(w));
   r.converged = status == GSL_SUCCESS;
   r.status = stopped_on_bound ? "stopped: a parameter on a bound of its range"
              : status == GSL_SUCCESS ? "converged" : gsl_strerror(status);
-  r.theta = to_vec(gsl_multifit_nlinear_position(w));
+  r.theta = to_vec(gsl_multilarge_nlinear_position(w));
   bool finite = true;
   for (double v : r.theta) finite = finite && std::isfinite(v);
   if (!finite) {
@@ -277,9 +352,9 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
     r.status = "diverged (non-finite parameters); kept the start";
   }
   fill_statistics(model, r);
-  fill_covariance(w, np, r);
+  fill_covariance(prob, np, r);
   gsl_vector_free(x0);
-  gsl_multifit_nlinear_free(w);
+  gsl_multilarge_nlinear_free(w);
   return r;
 }
 
