@@ -213,6 +213,25 @@ int residual_df(CBLAS_TRANSPOSE_t trans, const gsl_vector* x, const gsl_vector* 
   return GSL_SUCCESS;
 }
 
+// The columns as GSL's dense n x p matrix.
+void copy_to_dense(const Problem& p, gsl_matrix* J) {
+  const ColumnJacobian& Jc = p.jacobian;
+  gsl_matrix_set_zero(J);
+  for (std::size_t k = 0; k < Jc.tests.size(); ++k)
+    for (std::size_t a = 0; a < Jc.tests[k].size(); ++a) {
+      const std::size_t r0 = p.row0[Jc.tests[k][a]];
+      for (std::size_t i = 0; i < Jc.values[k][a].size(); ++i) gsl_matrix_set(J, r0 + i, k, Jc.values[k][a][i]);
+    }
+}
+
+// gsl_multifit_nlinear's Jacobian callback (JacobianStorage::dense): the same columns, dense.
+int residual_df_dense(const gsl_vector* x, void* data, gsl_matrix* J) {
+  Problem& p = *static_cast<Problem*>(data);
+  if (const int status = evaluate_jacobian(p, to_vec(x)); status != GSL_SUCCESS) return status;
+  copy_to_dense(p, J);
+  return GSL_SUCCESS;
+}
+
 void fill_statistics(const SeriesModel& model, FitResult& r) {
   diagnosis::fill_statistics(model.series(), model.predict(r.theta), model.size(), r);
 }
@@ -243,22 +262,40 @@ std::vector<std::size_t> bounded_parameters(const SeriesModel& model) {
   return bounded;
 }
 
-// The iterations of gsl_multilarge_nlinear_driver (multilarge_nlinear/driver.c), with a bound check: a
-// fit that drives a bounded parameter far onto its bound (logistic fraction below 1e-4 of the
-// range) is stopped there, since such a fit is not named anyway (diagnose.cpp); this saves the many
-// iterations of an LM step chasing a saturated logistic.  Returns the GSL status (success when
-// stopped on a bound, `stopped_on_bound` then set).
-int iterate_to_convergence(gsl_multilarge_nlinear_workspace* w, const std::vector<std::size_t>& bounded,
+// GSL's two interfaces to one Levenberg-Marquardt: the large-problem one takes J^T J from the
+// caller (JacobianStorage::sparse_columns), the dense one forms it from the whole J (dense).
+struct Multilarge {
+  using Workspace = gsl_multilarge_nlinear_workspace;
+  static int iterate(Workspace* w) { return gsl_multilarge_nlinear_iterate(w); }
+  static int test(int* info, const Workspace* w) { return gsl_multilarge_nlinear_test(1e-7, 1e-8, 1e-10, info, w); }
+  static gsl_vector* position(const Workspace* w) { return gsl_multilarge_nlinear_position(w); }
+  static std::size_t niter(const Workspace* w) { return gsl_multilarge_nlinear_niter(w); }
+};
+struct Multifit {
+  using Workspace = gsl_multifit_nlinear_workspace;
+  static int iterate(Workspace* w) { return gsl_multifit_nlinear_iterate(w); }
+  static int test(int* info, const Workspace* w) { return gsl_multifit_nlinear_test(1e-7, 1e-8, 1e-10, info, w); }
+  static gsl_vector* position(const Workspace* w) { return gsl_multifit_nlinear_position(w); }
+  static std::size_t niter(const Workspace* w) { return gsl_multifit_nlinear_niter(w); }
+};
+
+// The iterations of GSL's drivers (multilarge_nlinear/driver.c, multifit_nlinear/driver.c), with a
+// bound check: a fit that drives a bounded parameter far onto its bound (logistic fraction below
+// 1e-4 of the range) is stopped there, since such a fit is not named anyway (diagnose.cpp); this
+// saves the many iterations of an LM step chasing a saturated logistic.  Returns the GSL status
+// (success when stopped on a bound, `stopped_on_bound` then set).
+template <class Gsl>
+int iterate_to_convergence(typename Gsl::Workspace* w, const std::vector<std::size_t>& bounded,
                            const FitOptions& options, bool& stopped_on_bound) {
   stopped_on_bound = false;
   int status = GSL_SUCCESS, info = 0;
   std::size_t iter = 0;
   do {
-    status = gsl_multilarge_nlinear_iterate(w);
+    status = Gsl::iterate(w);
     if (status == GSL_ENOPROG && iter == 0) return GSL_EMAXITER;
     ++iter;
-    status = gsl_multilarge_nlinear_test(1e-7, 1e-8, 1e-10, &info, w);
-    const gsl_vector* xc = gsl_multilarge_nlinear_position(w);
+    status = Gsl::test(&info, w);
+    const gsl_vector* xc = Gsl::position(w);
     if (status == GSL_CONTINUE && options.stop_on_bound && iter >= 3)
       for (std::size_t k : bounded)
         if (std::abs(gsl_vector_get(xc, k)) > 9.2) stopped_on_bound = true;
@@ -270,6 +307,17 @@ int iterate_to_convergence(gsl_multilarge_nlinear_workspace* w, const std::vecto
   return status;
 }
 
+// Iterate from x0 on either interface; returns the status, the iterations and the final position.
+template <class Gsl>
+int iterate_from(typename Gsl::Workspace* w, int init_status, const SeriesModel& model,
+                 const FitOptions& options, bool& stopped_on_bound, int& iterations, std::vector<double>& theta) {
+  int status = init_status;
+  if (status == GSL_SUCCESS) status = iterate_to_convergence<Gsl>(w, bounded_parameters(model), options, stopped_on_bound);
+  iterations = static_cast<int>(Gsl::niter(w));
+  theta = to_vec(Gsl::position(w));
+  return status;
+}
+
 // Covariance: (J^T J)^-1 s^2, inflated by the AR(1) factor (1+rho)/(1-rho) (median over tests):
 // the curves are densely sampled, so neighbouring residuals are not independent.  (J^T J)^-1 from
 // the QR of the dense J at the last accepted point (GSL's multifit covariance: columns with
@@ -277,12 +325,8 @@ int iterate_to_convergence(gsl_multilarge_nlinear_workspace* w, const std::vecto
 void fill_covariance(const Problem& p, std::size_t np, FitResult& r) {
   const ColumnJacobian& Jc = p.jacobian;
   if (!Jc.valid) return;
-  gsl_matrix* J = gsl_matrix_calloc(p.rows, np);
-  for (std::size_t k = 0; k < np; ++k)
-    for (std::size_t a = 0; a < Jc.tests[k].size(); ++a) {
-      const std::size_t r0 = p.row0[Jc.tests[k][a]];
-      for (std::size_t i = 0; i < Jc.values[k][a].size(); ++i) gsl_matrix_set(J, r0 + i, k, Jc.values[k][a][i]);
-    }
+  gsl_matrix* J = gsl_matrix_alloc(p.rows, np);
+  copy_to_dense(p, J);
   gsl_matrix* cov = gsl_matrix_alloc(np, np);
   if (gsl_multifit_nlinear_covar(J, 1e-10, cov) == GSL_SUCCESS) {
     std::vector<double> infl;
@@ -313,20 +357,6 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   }
   const std::size_t np = model.size();
 
-  gsl_multilarge_nlinear_fdf fdf;
-  fdf.f = residual_f;
-  fdf.df = residual_df;
-  fdf.fvv = nullptr;
-  fdf.n = prob.rows;
-  fdf.p = np;
-  fdf.params = &prob;
-  // GSL's large-problem interface is its dense one's Levenberg-Marquardt (the same trust region,
-  // scaling, Nielsen damping and tests) with J^T J from the caller, here from the sparse columns.
-  gsl_multilarge_nlinear_parameters par = gsl_multilarge_nlinear_default_parameters();
-  par.trs = gsl_multilarge_nlinear_trs_lm;
-  par.solver = gsl_multilarge_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
-  gsl_multilarge_nlinear_workspace* w =
-      gsl_multilarge_nlinear_alloc(gsl_multilarge_nlinear_trust, &par, prob.rows, np);
   gsl_vector* x0 = gsl_vector_alloc(np);
   for (std::size_t k = 0; k < np; ++k) gsl_vector_set(x0, k, start[k]);
 
@@ -336,14 +366,45 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   std::call_once(once, [] { gsl_set_error_handler_off(); });
   FitResult r;
   r.mechanisms = model.mechanisms();
-  int status = gsl_multilarge_nlinear_init(x0, &fdf, w);
   bool stopped_on_bound = false;
-  if (status == GSL_SUCCESS) status = iterate_to_convergence(w, bounded_parameters(model), options, stopped_on_bound);
-  r.iterations = static_cast<int>(gsl_multilarge_nlinear_niter(w));
+  int status = GSL_SUCCESS;
+  if (options.jacobian == JacobianStorage::sparse_columns) {
+    gsl_multilarge_nlinear_fdf fdf;
+    fdf.f = residual_f;
+    fdf.df = residual_df;
+    fdf.fvv = nullptr;
+    fdf.n = prob.rows;
+    fdf.p = np;
+    fdf.params = &prob;
+    gsl_multilarge_nlinear_parameters par = gsl_multilarge_nlinear_default_parameters();
+    par.trs = gsl_multilarge_nlinear_trs_lm;
+    par.solver = gsl_multilarge_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
+    gsl_multilarge_nlinear_workspace* w =
+        gsl_multilarge_nlinear_alloc(gsl_multilarge_nlinear_trust, &par, prob.rows, np);
+    status = iterate_from<Multilarge>(w, gsl_multilarge_nlinear_init(x0, &fdf, w), model, options,
+                                      stopped_on_bound, r.iterations, r.theta);
+    gsl_multilarge_nlinear_free(w);
+  } else {
+    gsl_multifit_nlinear_fdf fdf;
+    fdf.f = residual_f;
+    fdf.df = residual_df_dense;
+    fdf.fvv = nullptr;
+    fdf.n = prob.rows;
+    fdf.p = np;
+    fdf.params = &prob;
+    gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
+    par.trs = gsl_multifit_nlinear_trs_lm;
+    par.solver = gsl_multifit_nlinear_solver_mcholesky;
+    gsl_multifit_nlinear_workspace* w =
+        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, prob.rows, np);
+    status = iterate_from<Multifit>(w, gsl_multifit_nlinear_init(x0, &fdf, w), model, options,
+                                    stopped_on_bound, r.iterations, r.theta);
+    gsl_multifit_nlinear_free(w);
+  }
+  gsl_vector_free(x0);
   r.converged = status == GSL_SUCCESS;
   r.status = stopped_on_bound ? "stopped: a parameter on a bound of its range"
              : status == GSL_SUCCESS ? "converged" : gsl_strerror(status);
-  r.theta = to_vec(gsl_multilarge_nlinear_position(w));
   bool finite = true;
   for (double v : r.theta) finite = finite && std::isfinite(v);
   if (!finite) {
@@ -353,8 +414,6 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   }
   fill_statistics(model, r);
   fill_covariance(prob, np, r);
-  gsl_vector_free(x0);
-  gsl_multilarge_nlinear_free(w);
   return r;
 }
 

@@ -39,9 +39,15 @@ struct FitResult {
   std::string status;
 };
 
+/// How the Levenberg-Marquardt step gets J^T J: from the Jacobian's nonzero columns per test
+/// (gsl_multilarge_nlinear, the default), or from the whole dense n x p matrix (gsl_multifit_nlinear,
+/// the earlier path, kept to prove that both fit alike).  The same algorithm either way.
+enum class JacobianStorage { sparse_columns, dense };
+
 struct FitOptions {
   int max_iterations = 80;
   bool stop_on_bound = true;  // stop a fit once a bounded mechanism parameter is far on its bound
+  JacobianStorage jacobian = JacobianStorage::sparse_columns;
 };
 
 /// Starting values of the baseline: per test a line through the upper part of the first loading,

@@ -302,6 +302,48 @@ TEST(Fit, RecoversKnownParameters) {
   EXPECT_LT(r.rmse, 1e-6);
 }
 
+// J^T J from the Jacobian's nonzero columns per test (gsl_multilarge_nlinear) against GSL's dense
+// n x p product (gsl_multifit_nlinear, the earlier path): the same Levenberg-Marquardt, so the same
+// iterates to rounding (amplified by the conditioning of J^T J: 1e-9 seen, 1e-7 allowed; a wrong
+// block of J^T J changes a step at order one).  Checked after two iterations (a converged fit could
+// hide a wrong step) and at convergence, on synthetic series of four specimens: damage, whose state
+// passes between a specimen's tests (its zero offsets then change the later tests too), and local
+// indentation, in series with the beam (each zero offset changes its own test only).
+TEST(Fit, SparseColumnsGiveTheDenseMatrixIterates) {
+  for (const std::string mechanism : {"damage", "local_indentation"}) {
+    SynthOptions o;
+    o.mechanism = mechanism;
+    o.seed = 41;
+    o.specimens = 4;
+    const Series s = synthesize(o).series;
+    SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {mechanism});
+    ASSERT_EQ(m.history_across_tests(), mechanism == "damage");
+    auto start = baseline_start(m);
+    const auto st = m.mechanism(0).starts(s).front();
+    for (std::size_t k = 0; k < st.size(); ++k)
+      start[m.mechanism_offset(0) + k] = to_internal(m.mechanism(0).parameters()[k], st[k]);
+    for (int iterations : {2, 80}) {
+      FitOptions sparse, dense;
+      sparse.max_iterations = dense.max_iterations = iterations;
+      sparse.stop_on_bound = dense.stop_on_bound = false;
+      dense.jacobian = JacobianStorage::dense;
+      const FitResult a = fit_model(m, start, sparse), b = fit_model(m, start, dense);
+      const std::string at = mechanism + ", " + std::to_string(iterations) + " iterations";
+      ASSERT_EQ(a.iterations, b.iterations) << at;
+      EXPECT_EQ(a.converged, b.converged) << at;
+      double moved = 0;
+      for (std::size_t k = 0; k < a.theta.size(); ++k) {
+        moved = std::max(moved, std::abs(a.theta[k] - start[k]));
+        EXPECT_NEAR(a.theta[k], b.theta[k], 1e-7 * std::max(1.0, std::abs(b.theta[k]))) << at << " " << m.names()[k];
+      }
+      EXPECT_GT(moved, 1e-2) << at;
+      EXPECT_NEAR(a.rss, b.rss, 1e-8 * b.rss) << at;
+      ASSERT_EQ(a.covariance.rows(), b.covariance.rows()) << at;
+      EXPECT_LT((a.covariance - b.covariance).norm(), 1e-5 * b.covariance.norm()) << at;
+    }
+  }
+}
+
 TEST(Noise, Ar1Estimate) {
   gsl_rng* g = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(g, 3);
