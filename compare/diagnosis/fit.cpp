@@ -307,6 +307,19 @@ int iterate_to_convergence(typename Gsl::Workspace* w, const std::vector<std::si
   return status;
 }
 
+// The residual and Jacobian callbacks of either interface (their structs share the field names).
+template <class Fdf, class Df>
+Fdf callbacks(Df df, Problem& prob, std::size_t np) {
+  Fdf fdf{};
+  fdf.f = residual_f;
+  fdf.df = df;
+  fdf.fvv = nullptr;
+  fdf.n = prob.rows;
+  fdf.p = np;
+  fdf.params = &prob;
+  return fdf;
+}
+
 // Iterate from x0 on either interface; returns the status, the iterations and the final position.
 template <class Gsl>
 int iterate_from(typename Gsl::Workspace* w, int init_status, const SeriesModel& model,
@@ -369,13 +382,7 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
   bool stopped_on_bound = false;
   int status = GSL_SUCCESS;
   if (options.jacobian == JacobianStorage::sparse_columns) {
-    gsl_multilarge_nlinear_fdf fdf;
-    fdf.f = residual_f;
-    fdf.df = residual_df;
-    fdf.fvv = nullptr;
-    fdf.n = prob.rows;
-    fdf.p = np;
-    fdf.params = &prob;
+    auto fdf = callbacks<gsl_multilarge_nlinear_fdf>(residual_df, prob, np);
     gsl_multilarge_nlinear_parameters par = gsl_multilarge_nlinear_default_parameters();
     par.trs = gsl_multilarge_nlinear_trs_lm;
     par.solver = gsl_multilarge_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
@@ -385,13 +392,7 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
                                       stopped_on_bound, r.iterations, r.theta);
     gsl_multilarge_nlinear_free(w);
   } else {
-    gsl_multifit_nlinear_fdf fdf;
-    fdf.f = residual_f;
-    fdf.df = residual_df_dense;
-    fdf.fvv = nullptr;
-    fdf.n = prob.rows;
-    fdf.p = np;
-    fdf.params = &prob;
+    auto fdf = callbacks<gsl_multifit_nlinear_fdf>(residual_df_dense, prob, np);
     gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
     par.trs = gsl_multifit_nlinear_trs_lm;
     par.solver = gsl_multifit_nlinear_solver_mcholesky;
