@@ -1,6 +1,10 @@
 #include "compare/diagnosis/fit.h"
 
 #include <algorithm>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <string>
 #include <mutex>
 #include <cmath>
 #include <gsl/gsl_blas.h>
@@ -94,7 +98,21 @@ struct Problem {
   std::vector<double> cached_theta;
   std::vector<std::vector<double>> cached;
   ColumnJacobian jacobian;
+  // An exception inside a callback may not unwind through GSL's C frames: it is kept here, the
+  // callback returns GSL_EFAILED, and fit_model rethrows it once GSL has returned.
+  std::exception_ptr error;
 };
+
+// Run a callback body; an exception becomes GSL_EFAILED with the exception kept in the problem.
+template <class Body>
+int guarded(Problem& p, Body&& body) {
+  try {
+    return body();
+  } catch (...) {
+    p.error = std::current_exception();
+    return GSL_EFAILED;
+  }
+}
 
 std::vector<double> to_vec(const gsl_vector* x) {
   std::vector<double> v(x->size);
@@ -112,16 +130,17 @@ const std::vector<std::vector<double>>& predict_cached(Problem& p, const std::ve
 
 int residual_f(const gsl_vector* x, void* data, gsl_vector* f) {
   Problem& p = *static_cast<Problem*>(data);
-  const auto th = to_vec(x);
-  const auto& pred = predict_cached(p, th);
-  const Series& s = p.model->series();
-  for (std::size_t j = 0; j < s.tests.size(); ++j)
-    for (std::size_t i = 0; i < s.tests[j].analysed; ++i) {
-      const double v = pred[j][i] - s.tests[j].recording.force_N[i];
-      if (!std::isfinite(v)) return GSL_EDOM;
-      gsl_vector_set(f, p.row0[j] + i, v);
-    }
-  return GSL_SUCCESS;
+  return guarded(p, [&]() -> int {
+    const auto& pred = predict_cached(p, to_vec(x));
+    const Series& s = p.model->series();
+    for (std::size_t j = 0; j < s.tests.size(); ++j)
+      for (std::size_t i = 0; i < s.tests[j].analysed; ++i) {
+        const double v = pred[j][i] - s.tests[j].recording.force_N[i];
+        if (!std::isfinite(v)) return GSL_EDOM;
+        gsl_vector_set(f, p.row0[j] + i, v);
+      }
+    return GSL_SUCCESS;
+  });
 }
 
 // Forward-difference Jacobian that uses the structure of the problem: a specimen's modulus and a
@@ -130,7 +149,7 @@ int residual_f(const gsl_vector* x, void* data, gsl_vector* f) {
 int evaluate_jacobian(Problem& p, const std::vector<double>& th) {
   ColumnJacobian& J = p.jacobian;
   J.valid = false;
-  const auto base = predict_cached(p, th);
+  const auto& base = predict_cached(p, th);  // the loop below predicts without the cache
   const Series& s = p.model->series();
   const std::size_t np = th.size(), nt = s.tests.size(), ns = s.specimens.size();
   J.tests.assign(np, {});
@@ -182,21 +201,24 @@ double dot(const std::vector<double>& a, const double* b) {
 int residual_df(CBLAS_TRANSPOSE_t trans, const gsl_vector* x, const gsl_vector* u, void* data,
                 gsl_vector* v, gsl_matrix* JTJ) {
   Problem& p = *static_cast<Problem*>(data);
-  ColumnJacobian& J = p.jacobian;
-  const auto th = to_vec(x);
-  if (JTJ || !J.valid || th != J.theta)
-    if (const int status = evaluate_jacobian(p, th); status != GSL_SUCCESS) return status;
-  const std::size_t np = th.size();
-  if (JTJ)
-    for (std::size_t k = 0; k < np; ++k)
-      for (std::size_t l = 0; l <= k; ++l) {
-        double sum = 0;
-        for (std::size_t a = 0; a < J.tests[k].size(); ++a)
-          if (const int b = J.slot[l][J.tests[k][a]]; b >= 0) sum += dot(J.values[k][a], J.values[l][b].data());
-        gsl_matrix_set(JTJ, k, l, sum);
-        gsl_matrix_set(JTJ, l, k, sum);
-      }
-  if (v && u) {
+  return guarded(p, [&]() -> int {
+    ColumnJacobian& J = p.jacobian;
+    const auto th = to_vec(x);
+    if (JTJ || !J.valid || th != J.theta)
+      if (const int status = evaluate_jacobian(p, th); status != GSL_SUCCESS) return status;
+    const std::size_t np = th.size();
+    if (JTJ)
+      for (std::size_t k = 0; k < np; ++k)
+        for (std::size_t l = 0; l <= k; ++l) {
+          double sum = 0;
+          for (std::size_t a = 0; a < J.tests[k].size(); ++a)
+            if (const int b = J.slot[l][J.tests[k][a]]; b >= 0) sum += dot(J.values[k][a], J.values[l][b].data());
+          gsl_matrix_set(JTJ, k, l, sum);
+          gsl_matrix_set(JTJ, l, k, sum);
+        }
+    if (!v || !u) return GSL_SUCCESS;
+    // J^T u reads each test's rows of u as one contiguous run (GSL passes its f, of stride 1).
+    if (trans == CblasTrans && u->stride != 1) return GSL_EBADLEN;
     gsl_vector_set_zero(v);
     for (std::size_t k = 0; k < np; ++k)
       for (std::size_t a = 0; a < J.tests[k].size(); ++a) {
@@ -209,8 +231,8 @@ int residual_df(CBLAS_TRANSPOSE_t trans, const gsl_vector* x, const gsl_vector* 
           for (std::size_t i = 0; i < d.size(); ++i) *gsl_vector_ptr(v, r0 + i) += d[i] * uk;
         }
       }
-  }
-  return GSL_SUCCESS;
+    return GSL_SUCCESS;
+  });
 }
 
 // The columns as GSL's dense n x p matrix.
@@ -227,9 +249,11 @@ void copy_to_dense(const Problem& p, gsl_matrix* J) {
 // gsl_multifit_nlinear's Jacobian callback (JacobianStorage::dense): the same columns, dense.
 int residual_df_dense(const gsl_vector* x, void* data, gsl_matrix* J) {
   Problem& p = *static_cast<Problem*>(data);
-  if (const int status = evaluate_jacobian(p, to_vec(x)); status != GSL_SUCCESS) return status;
-  copy_to_dense(p, J);
-  return GSL_SUCCESS;
+  return guarded(p, [&]() -> int {
+    if (const int status = evaluate_jacobian(p, to_vec(x)); status != GSL_SUCCESS) return status;
+    copy_to_dense(p, J);
+    return GSL_SUCCESS;
+  });
 }
 
 void fill_statistics(const SeriesModel& model, FitResult& r) {
@@ -282,7 +306,10 @@ struct Multifit {
 // The iterations of GSL's drivers (multilarge_nlinear/driver.c, multifit_nlinear/driver.c), with a
 // bound check: a fit that drives a bounded parameter far onto its bound (logistic fraction below
 // 1e-4 of the range) is stopped there, since such a fit is not named anyway (diagnose.cpp); this
-// saves the many iterations of an LM step chasing a saturated logistic.  Returns the GSL status
+// saves the many iterations of an LM step chasing a saturated logistic.  Unlike the drivers, a
+// failed callback (a non-finite residual or derivative, an exception) ends the fit with its status:
+// the large-problem interface has already moved to the accepted point when its Jacobian fails, so
+// going on would step from that point with the last point's gradient.  Returns the GSL status
 // (success when stopped on a bound, `stopped_on_bound` then set).
 template <class Gsl>
 int iterate_to_convergence(typename Gsl::Workspace* w, const std::vector<std::size_t>& bounded,
@@ -293,6 +320,7 @@ int iterate_to_convergence(typename Gsl::Workspace* w, const std::vector<std::si
   do {
     status = Gsl::iterate(w);
     if (status == GSL_ENOPROG && iter == 0) return GSL_EMAXITER;
+    if (status != GSL_SUCCESS && status != GSL_ENOPROG) return status;
     ++iter;
     status = Gsl::test(&info, w);
     const gsl_vector* xc = Gsl::position(w);
@@ -331,6 +359,20 @@ int iterate_from(typename Gsl::Workspace* w, int init_status, const SeriesModel&
   return status;
 }
 
+// GSL objects owned, so that every path frees them; a failed allocation throws.
+struct GslFree {
+  void operator()(gsl_vector* v) const { gsl_vector_free(v); }
+  void operator()(gsl_matrix* m) const { gsl_matrix_free(m); }
+  void operator()(gsl_multilarge_nlinear_workspace* w) const { gsl_multilarge_nlinear_free(w); }
+  void operator()(gsl_multifit_nlinear_workspace* w) const { gsl_multifit_nlinear_free(w); }
+};
+using GslMatrix = std::unique_ptr<gsl_matrix, GslFree>;
+template <class T>
+std::unique_ptr<T, GslFree> allocate(T* allocated) {
+  if (!allocated) throw std::bad_alloc();
+  return std::unique_ptr<T, GslFree>(allocated);
+}
+
 // Covariance: (J^T J)^-1 s^2, inflated by the AR(1) factor (1+rho)/(1-rho) (median over tests):
 // the curves are densely sampled, so neighbouring residuals are not independent.  (J^T J)^-1 from
 // the QR of the dense J at the last accepted point (GSL's multifit covariance: columns with
@@ -338,10 +380,9 @@ int iterate_from(typename Gsl::Workspace* w, int init_status, const SeriesModel&
 void fill_covariance(const Problem& p, std::size_t np, FitResult& r) {
   const ColumnJacobian& Jc = p.jacobian;
   if (!Jc.valid) return;
-  gsl_matrix* J = gsl_matrix_alloc(p.rows, np);
-  copy_to_dense(p, J);
-  gsl_matrix* cov = gsl_matrix_alloc(np, np);
-  if (gsl_multifit_nlinear_covar(J, 1e-10, cov) == GSL_SUCCESS) {
+  const GslMatrix J = allocate(gsl_matrix_alloc(p.rows, np)), cov = allocate(gsl_matrix_alloc(np, np));
+  copy_to_dense(p, J.get());
+  if (gsl_multifit_nlinear_covar(J.get(), 1e-10, cov.get()) == GSL_SUCCESS) {
     std::vector<double> infl;
     for (const auto& a : r.noise) infl.push_back(a.inflation());
     std::nth_element(infl.begin(), infl.begin() + infl.size() / 2, infl.end());
@@ -351,27 +392,47 @@ void fill_covariance(const Problem& p, std::size_t np, FitResult& r) {
     for (std::size_t a = 0; a < np; ++a)
       for (std::size_t b = 0; b < np; ++b)
         r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
-            gsl_matrix_get(cov, a, b) * s2;
+            gsl_matrix_get(cov.get(), a, b) * s2;
   }
-  gsl_matrix_free(cov);
-  gsl_matrix_free(J);
 }
 
 }  // namespace
 
-FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
-                    const FitOptions& options) {
-  const Series& s = model.series();
+namespace {
+Problem problem_of(const SeriesModel& model) {
   Problem prob;
   prob.model = &model;
-  for (const auto& t : s.tests) {
+  for (const auto& t : model.series().tests) {
     prob.row0.push_back(prob.rows);
     prob.rows += t.analysed;
   }
+  return prob;
+}
+}  // namespace
+
+Eigen::MatrixXd fit_jacobian(const SeriesModel& model, const std::vector<double>& theta) {
+  Problem prob = problem_of(model);
+  if (evaluate_jacobian(prob, theta) != GSL_SUCCESS)
+    throw std::runtime_error("fit_jacobian: a non-finite derivative");
+  const auto J = allocate(gsl_matrix_alloc(prob.rows, theta.size()));
+  copy_to_dense(prob, J.get());
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(prob.rows), static_cast<Eigen::Index>(theta.size()));
+  for (std::size_t i = 0; i < prob.rows; ++i)
+    for (std::size_t k = 0; k < theta.size(); ++k)
+      out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = gsl_matrix_get(J.get(), i, k);
+  return out;
+}
+
+FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
+                    const FitOptions& options) {
+  Problem prob = problem_of(model);
   const std::size_t np = model.size();
 
-  gsl_vector* x0 = gsl_vector_alloc(np);
-  for (std::size_t k = 0; k < np; ++k) gsl_vector_set(x0, k, start[k]);
+  if (prob.rows < np)
+    throw std::invalid_argument("fit: " + std::to_string(prob.rows) + " analysed samples for " +
+                                std::to_string(np) + " parameters");
+  const auto x0 = allocate(gsl_vector_alloc(np));
+  for (std::size_t k = 0; k < np; ++k) gsl_vector_set(x0.get(), k, start[k]);
 
   // GSL's default handler aborts; failures are read from status codes instead.  Set once, before
   // any thread fits (the handler is process-wide), and never restored.
@@ -386,23 +447,19 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
     gsl_multilarge_nlinear_parameters par = gsl_multilarge_nlinear_default_parameters();
     par.trs = gsl_multilarge_nlinear_trs_lm;
     par.solver = gsl_multilarge_nlinear_solver_mcholesky;  // tolerates nearly singular J^T J
-    gsl_multilarge_nlinear_workspace* w =
-        gsl_multilarge_nlinear_alloc(gsl_multilarge_nlinear_trust, &par, prob.rows, np);
-    status = iterate_from<Multilarge>(w, gsl_multilarge_nlinear_init(x0, &fdf, w), model, options,
-                                      stopped_on_bound, r.iterations, r.theta);
-    gsl_multilarge_nlinear_free(w);
+    const auto w = allocate(gsl_multilarge_nlinear_alloc(gsl_multilarge_nlinear_trust, &par, prob.rows, np));
+    status = iterate_from<Multilarge>(w.get(), gsl_multilarge_nlinear_init(x0.get(), &fdf, w.get()), model,
+                                      options, stopped_on_bound, r.iterations, r.theta);
   } else {
     auto fdf = callbacks<gsl_multifit_nlinear_fdf>(residual_df_dense, prob, np);
     gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
     par.trs = gsl_multifit_nlinear_trs_lm;
     par.solver = gsl_multifit_nlinear_solver_mcholesky;
-    gsl_multifit_nlinear_workspace* w =
-        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, prob.rows, np);
-    status = iterate_from<Multifit>(w, gsl_multifit_nlinear_init(x0, &fdf, w), model, options,
-                                    stopped_on_bound, r.iterations, r.theta);
-    gsl_multifit_nlinear_free(w);
+    const auto w = allocate(gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, prob.rows, np));
+    status = iterate_from<Multifit>(w.get(), gsl_multifit_nlinear_init(x0.get(), &fdf, w.get()), model,
+                                    options, stopped_on_bound, r.iterations, r.theta);
   }
-  gsl_vector_free(x0);
+  if (prob.error) std::rethrow_exception(prob.error);
   r.converged = status == GSL_SUCCESS;
   r.status = stopped_on_bound ? "stopped: a parameter on a bound of its range"
              : status == GSL_SUCCESS ? "converged" : gsl_strerror(status);

@@ -63,6 +63,11 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
 void fill_statistics(const Series& s, std::vector<std::vector<double>> prediction, std::size_t n_params,
                      FitResult& r);
 
+/// The forward-difference Jacobian of the fits, d(predicted force)/d theta (N per internal unit), as
+/// a dense matrix whose rows are the analysed samples of every test in order: for tests and
+/// diagnostics (the fits keep it by columns, each only on the tests its parameter changes).
+Eigen::MatrixXd fit_jacobian(const SeriesModel& model, const std::vector<double>& theta);
+
 /// Evaluate a model at theta without fitting (statistics as in fit_model, no covariance).
 FitResult evaluate_model(const SeriesModel& model, const std::vector<double>& theta);
 

@@ -302,9 +302,48 @@ TEST(Fit, RecoversKnownParameters) {
   EXPECT_LT(r.rmse, 1e-6);
 }
 
+// The fits' Jacobian re-simulates only the tests a parameter changes; against forward differences
+// that re-simulate the whole series for every parameter (the same step h), it must be the same
+// matrix: the same simulation of the tests it lists, exact zeros elsewhere.  On damage, whose
+// state passes between a specimen's tests (an offset then changes its specimen's later tests), and
+// local indentation (an offset changes its own test only).
+TEST(Fit, JacobianColumnsAreTheWholeSeriesDifferences) {
+  for (const std::string mechanism : {"damage", "local_indentation"}) {
+    SynthOptions o;
+    o.mechanism = mechanism;
+    o.seed = 43;
+    o.specimens = 3;
+    const Series s = synthesize(o).series;
+    SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {mechanism});
+    auto theta = baseline_start(m);
+    const auto st = m.mechanism(0).starts(s).front();
+    for (std::size_t k = 0; k < st.size(); ++k)
+      theta[m.mechanism_offset(0) + k] = to_internal(m.mechanism(0).parameters()[k], st[k]);
+    const Eigen::MatrixXd J = fit_jacobian(m, theta);
+    const auto base = m.predict(theta);
+    ASSERT_EQ(static_cast<std::size_t>(J.cols()), theta.size());
+    for (std::size_t k = 0; k < theta.size(); ++k) {
+      auto t2 = theta;
+      const double h = 1e-6 * std::max(1.0, std::abs(theta[k]));
+      t2[k] += h;
+      const auto pert = m.predict(t2);
+      Eigen::Index row = 0;
+      double largest = 0;
+      for (std::size_t j = 0; j < s.tests.size(); ++j)
+        for (std::size_t i = 0; i < s.tests[j].analysed; ++i, ++row) {
+          const double d = (pert[j][i] - base[j][i]) / h;
+          largest = std::max(largest, std::abs(d));
+          ASSERT_EQ(J(row, static_cast<Eigen::Index>(k)), d) << mechanism << " " << m.names()[k] << " test " << j;
+        }
+      ASSERT_EQ(row, J.rows());
+      EXPECT_GT(largest, 0.0) << mechanism << " " << m.names()[k];  // every parameter moves the curves
+    }
+  }
+}
+
 // J^T J from the Jacobian's nonzero columns per test (gsl_multilarge_nlinear) against GSL's dense
 // n x p product (gsl_multifit_nlinear, the earlier path): the same Levenberg-Marquardt, so the same
-// iterates to rounding (amplified by the conditioning of J^T J: 1e-9 seen, 1e-7 allowed; a wrong
+// iterates to rounding (amplified by the conditioning of J^T J: up to 2e-8 seen, 1e-7 allowed; a wrong
 // block of J^T J changes a step at order one).  Checked after two iterations (a converged fit could
 // hide a wrong step) and at convergence, on synthetic series of four specimens: damage, whose state
 // passes between a specimen's tests (its zero offsets then change the later tests too), and local
