@@ -64,6 +64,24 @@ std::vector<double> theta_of(const SeriesModel& m, double E, std::vector<double>
 
 const double E = 2e9;
 
+// A synthetic series with `mechanism` concealed.
+Series synthetic_series(const std::string& mechanism, unsigned long seed, int specimens) {
+  SynthOptions o;
+  o.mechanism = mechanism;
+  o.seed = seed;
+  o.specimens = specimens;
+  return synthesize(o).series;
+}
+
+// The baseline's start with the first start of the model's one mechanism.
+std::vector<double> first_start(const SeriesModel& m) {
+  auto theta = baseline_start(m);
+  const auto st = m.mechanism(0).starts(m.series()).front();
+  for (std::size_t k = 0; k < st.size(); ++k)
+    theta[m.mechanism_offset(0) + k] = to_internal(m.mechanism(0).parameters()[k], st[k]);
+  return theta;
+}
+
 }  // namespace
 
 TEST(Model, BaselineIsEq6) {
@@ -309,16 +327,9 @@ TEST(Fit, RecoversKnownParameters) {
 // local indentation (an offset changes its own test only).
 TEST(Fit, JacobianColumnsAreTheWholeSeriesDifferences) {
   for (const std::string mechanism : {"damage", "local_indentation"}) {
-    SynthOptions o;
-    o.mechanism = mechanism;
-    o.seed = 43;
-    o.specimens = 3;
-    const Series s = synthesize(o).series;
+    const Series s = synthetic_series(mechanism, 43, 3);
     SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {mechanism});
-    auto theta = baseline_start(m);
-    const auto st = m.mechanism(0).starts(s).front();
-    for (std::size_t k = 0; k < st.size(); ++k)
-      theta[m.mechanism_offset(0) + k] = to_internal(m.mechanism(0).parameters()[k], st[k]);
+    const auto theta = first_start(m);
     const Eigen::MatrixXd J = fit_jacobian(m, theta);
     const auto base = m.predict(theta);
     ASSERT_EQ(static_cast<std::size_t>(J.cols()), theta.size());
@@ -350,17 +361,10 @@ TEST(Fit, JacobianColumnsAreTheWholeSeriesDifferences) {
 // indentation, in series with the beam (each zero offset changes its own test only).
 TEST(Fit, SparseColumnsGiveTheDenseMatrixIterates) {
   for (const std::string mechanism : {"damage", "local_indentation"}) {
-    SynthOptions o;
-    o.mechanism = mechanism;
-    o.seed = 41;
-    o.specimens = 4;
-    const Series s = synthesize(o).series;
+    const Series s = synthetic_series(mechanism, 41, 4);
     SeriesModel m(s, std::make_shared<ClosedFormBeam>(), {mechanism});
     ASSERT_EQ(m.history_across_tests(), mechanism == "damage");
-    auto start = baseline_start(m);
-    const auto st = m.mechanism(0).starts(s).front();
-    for (std::size_t k = 0; k < st.size(); ++k)
-      start[m.mechanism_offset(0) + k] = to_internal(m.mechanism(0).parameters()[k], st[k]);
+    const auto start = first_start(m);
     for (int iterations : {2, 80}) {
       FitOptions sparse, dense;
       sparse.max_iterations = dense.max_iterations = iterations;
