@@ -470,7 +470,9 @@ FitResult fit_model(const SeriesModel& model, const std::vector<double>& start,
     r.converged = false;
     r.status = "diverged (non-finite parameters); kept the start";
   }
-  fill_statistics(model, r);
+  // The final point's prediction is usually the cached one (GSL evaluated f there last).
+  diagnosis::fill_statistics(model.series(), r.theta == prob.cached_theta ? prob.cached : model.predict(r.theta),
+                             model.size(), r);
   fill_covariance(prob, np, r);
   return r;
 }
